@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.16)
+project(kairos VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the in-process scale targets and the lockstep determinism
+# checks are measured on optimised code.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(KAIROS_WITH_CYCLONEDDS "Build the Cyclone DDS backend (when found)" ON)
+option(KAIROS_WITH_FASTDDS "Build the Fast DDS backend (when found)" ON)
+option(KAIROS_BUILD_TESTS "Build the test suite" ON)
+option(KAIROS_BUILD_BENCH "Build the benchmarks" ON)
+
+# Determinism: the lockstep DDS run must reproduce the in-process run bit for
+# bit, so no floating-point contraction that could differ between two builds
+# of the same expression.
+add_compile_options(-ffp-contract=off)
+
+function(kairos_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+    -Wconversion -Wno-sign-conversion)
+endfunction()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+if(KAIROS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# Components are added as they exist, so parallel work on the tree always configures.
+foreach(dir core sim/dynamics sim/world sim/record agent/control agent/pilot planner/plan scenario dds launch)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+if(KAIROS_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(KAIROS_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

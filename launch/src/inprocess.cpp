@@ -1,0 +1,142 @@
+#include "inprocess.hpp"
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "exit_codes.hpp"
+#include "kairos/agent/pilot.hpp"
+#include "kairos/record/metrics_json.hpp"
+#include "kairos/record/recorder.hpp"
+#include "kairos/world/world.hpp"
+
+namespace kairos::launch {
+
+RunSetup resolve(const scenario::Scenario& s, const RunOptions& o) {
+  RunSetup r{};
+  r.agents = o.agents ? o.agents : s.default_agents;
+  r.seed = o.has_seed ? o.seed : s.seed;
+  r.steps = static_cast<std::uint64_t>(std::llround(s.duration_s / s.dt_s));
+  double hz = o.log_hz > 0 ? o.log_hz : s.log_hz;
+  // Large swarms: unless asked otherwise, keep trajectory.csv to tens of MB.
+  if (o.log_hz <= 0 && r.agents > 16) hz = std::min(hz, 100.0);
+  if (o.log_hz <= 0 && r.agents > 100) hz = std::min(hz, 10.0);
+  r.log_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / (hz * s.dt_s))));
+  return r;
+}
+
+bool render_plot(const std::string& dir) {
+  const char* py_env = std::getenv("KAIROS_PYTHON");
+  const char* script_env = std::getenv("KAIROS_PLOT_SCRIPT");
+  const std::string py = py_env ? py_env : "/usr/bin/python3";
+  const std::string script = script_env ? script_env : KAIROS_TOOLS_DIR "/plot_run.py";
+  const pid_t pid = fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    execl(py.c_str(), py.c_str(), script.c_str(), dir.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  // Bounded: a plot of a large run takes seconds; never wait forever.
+  for (int i = 0; i < 1200; ++i) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) {
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
+      std::fprintf(stderr, "kairos: warning: plot.png not written (%s %s failed; install python3-matplotlib: scripts/setup-deps.sh)\n",
+                   py.c_str(), script.c_str());
+      return false;
+    }
+    usleep(100000);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  std::fprintf(stderr, "kairos: warning: plotting took over 120 s and was stopped; the data in %s is complete\n", dir.c_str());
+  return false;
+}
+
+int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::atomic<bool>& stop) {
+  const RunSetup rs = resolve(s, o);
+  const auto initial = scenario::initial_states(s, rs.agents, rs.seed);
+  const plan::PlanResult plans = scenario::make_plans(s, initial);
+  world::World world(scenario::world_config(s, initial, rs.seed));
+  std::vector<agent::Pilot> pilots;
+  pilots.reserve(rs.agents);
+  for (const auto& vp : plans.vehicles) pilots.emplace_back(s.controller, vp);
+
+  record::RecorderOptions ro;
+  ro.csv_path = o.out_dir + "/trajectory.csv";
+  ro.log_every = rs.log_every;
+  ro.dt_s = s.dt_s;
+  record::Recorder recorder(plans.vehicles, ro);
+
+  std::vector<core::VehicleState> truth(rs.agents);
+  std::vector<core::Command> commands(rs.agents);
+  const auto t_start = std::chrono::steady_clock::now();
+  auto t_progress = t_start;
+  std::string exit_reason = "completed";
+  for (std::uint64_t k = 0; k <= rs.steps; ++k) {
+    if (stop.load(std::memory_order_relaxed)) {
+      exit_reason = "interrupted";
+      break;
+    }
+    const double t = world.time_s();
+    const auto& measured = world.measure();
+    for (std::size_t i = 0; i < rs.agents; ++i) {
+      commands[i] = pilots[i].update(t, s.dt_s, measured[i]);
+      truth[i] = world.truth(i);
+    }
+    recorder.record(k, truth, measured, commands);
+    if (k < rs.steps) world.step(commands);
+    if (o.progress && (k & 1023) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - t_progress > std::chrono::seconds(2)) {
+        t_progress = now;
+        const double wall = std::chrono::duration<double>(now - t_start).count();
+        std::fprintf(stderr, "\rkairos: t = %.1f / %.1f s, %.2fx real time   ", t, s.duration_s, t / wall);
+      }
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (o.progress) std::fprintf(stderr, "\n");
+
+  record::RunMetrics m = recorder.finish();
+  for (std::size_t i = 0; i < rs.agents; ++i) m.vehicles[i].rejected_commands = world.counters(i).rejected_nonfinite;
+  record::RunInfo info;
+  info.scenario = s.name;
+  info.seed = rs.seed;
+  info.agents = rs.agents;
+  info.mode = "inprocess";
+  info.dds = "none";
+  info.wall_s = wall_s;
+  info.safety_distance_m = s.mission == scenario::MissionType::kCatch ? s.catch_mission.safety_distance_m : 0.0;
+  info.ring_radius_m = plans.ring_radius_m;
+  info.planned_min_separation_m = plans.planned_min_separation_m;
+  info.t_b_s = s.t_b_s();
+  info.exit_reason = exit_reason;
+  std::string why;
+  info.success = exit_reason == "completed" && record::meets(m, s.success, &why);
+  info.failure = exit_reason == "completed" ? why : "interrupted before the end";
+  record::write_metrics_json(o.out_dir + "/metrics.json", info, m);
+  if (o.plot) render_plot(o.out_dir);
+
+  std::printf("kairos: %s, %zu vehicle(s), in process: %s\n", s.name.c_str(), rs.agents,
+              info.success ? "success" : ("FAILED: " + info.failure).c_str());
+  for (const auto& v : m.vehicles) {
+    if (v.id >= 8 && rs.agents > 10) continue;
+    std::printf("  vehicle %u: e(t_b) = %.3f mm, RMS after t_b = %.3f mm, flips = %d\n", v.id, v.arrival_error_m * 1e3,
+                v.rms_error_after_tb_m * 1e3, v.full_flips);
+  }
+  if (rs.agents > 1) std::printf("  min separation = %.3f m\n", m.min_separation_m);
+  std::printf("  %.1f s simulated in %.2f s (%.1fx real time); run directory: %s\n", m.sim_s, wall_s, m.sim_s / wall_s,
+              o.out_dir.c_str());
+  if (exit_reason == "interrupted") return kExitInterrupted;
+  return info.success ? kExitOk : kExitCriteria;
+}
+
+}  // namespace kairos::launch

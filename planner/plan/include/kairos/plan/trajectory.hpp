@@ -1,0 +1,77 @@
+// Reference trajectories the position loop tracks, and the plan phases that
+// schedule them. One general form covers every mission kairos flies:
+//
+//   xi_d(t) = c + r(t) (cos th(t) a + sin th(t) b) + climb (t - t_ref) (a x b)
+//   r(t)    = radius + radius_rate (t - t_ref)
+//
+// * hold (regulation to a point):      radius = 0, radius_rate = 0, climb = 0
+// * circle (paper section V-A):        a = e_x, b = e_y, rate = 1 rad/s
+// * ascending helix (section V-B):     radius_rate > 0, climb > 0
+// * vertical loop (section V-B):       a = -e_z (bottom of the loop at th = 0),
+//                                      b = e_y (y-z plane) or e_x (x-z plane)
+//
+// The angle th(t) = phase0 + rate (t - t_ref) when `turns` is 0 (endless).
+// When turns > 0 the angular rate ramps from 0 up to `rate` over `ramp_s`
+// (quintic smoothstep, so th is C^3), holds, ramps down, and th stops after
+// exactly 2 pi turns; before t_ref th = phase0.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace kairos::plan {
+
+struct OrbitSpec {
+  Eigen::Vector3d center_w = Eigen::Vector3d::Zero();   ///< c [m]
+  Eigen::Vector3d axis_a_w = Eigen::Vector3d::UnitX();  ///< a, unit [-]
+  Eigen::Vector3d axis_b_w = Eigen::Vector3d::UnitY();  ///< b, unit, orthogonal to a [-]
+  double radius_m = 0.0;
+  double radius_rate_mps = 0.0;
+  double rate_radps = 0.0;
+  double phase0_rad = 0.0;
+  double climb_mps = 0.0;
+  double t_ref_s = 0.0;
+  double turns = 0.0;   ///< 0: endless; > 0: number of full turns, then stop
+  double ramp_s = 0.0;  ///< rate ramp duration when turns > 0 [s]
+};
+
+/// Position, velocity and acceleration of the reference at one time (world).
+struct RefSample {
+  Eigen::Vector3d p_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_w = Eigen::Vector3d::Zero();
+};
+
+/// A point held still.
+OrbitSpec hold_at(const Eigen::Vector3d& p_w);
+
+/// Sample an orbit at time t (closed form, no state).
+RefSample sample(const OrbitSpec& orbit, double t);
+
+/// One phase of a plan: from t_start_s the vehicle tracks `orbit`; the
+/// position TBG of this phase runs over [t_start_s, t_tbg_end_s] (the paper's
+/// t0..t_b), after which the constant gains apply. A phase lasts until the
+/// next one starts.
+struct Phase {
+  double t_start_s = 0.0;
+  double t_tbg_end_s = 0.0;
+  OrbitSpec orbit;
+};
+
+/// Everything one vehicle needs to fly its share of a mission.
+struct VehiclePlan {
+  std::uint32_t vehicle_id = 0;
+  Eigen::Vector3d contact_w = Eigen::Vector3d::Zero();  ///< where it must be at t_b [m]
+  double yaw_ref_rad = 0.0;                              ///< heading reference
+  std::vector<Phase> phases;                             ///< in time order, at least one
+
+  /// Index of the phase active at t (the last with t_start_s <= t; 0 before the first).
+  std::size_t active_phase(double t) const;
+  /// End of the last TBG window: "after t_b" in the metrics means after this.
+  double last_tbg_end_s() const;
+};
+
+}  // namespace kairos::plan

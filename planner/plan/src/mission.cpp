@@ -1,0 +1,84 @@
+#include "kairos/plan/mission.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "kairos/plan/assignment.hpp"
+
+namespace kairos::plan {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+double ring_radius_for(std::size_t n, double requested_m, double min_spacing_m) {
+  if (n < 2) return requested_m;
+  const double chord_radius = min_spacing_m / (2.0 * std::sin(kPi / static_cast<double>(n)));
+  return std::max(requested_m, chord_radius);
+}
+
+PlanResult plan_catch(const CatchMission& m, const std::vector<Eigen::Vector3d>& starts) {
+  const std::size_t n = starts.size();
+  if (n == 0) throw std::invalid_argument("catch mission: no vehicles");
+  if (!(m.t_b_s > m.t0_s)) throw std::invalid_argument("catch mission: t_b must be after t0");
+  PlanResult out;
+  const double spacing = m.spacing_margin * m.safety_distance_m;
+  out.ring_radius_m = n == 1 ? 0.0 : ring_radius_for(n, m.ring_radius_m, spacing);
+  out.circle_radius_m = ring_radius_for(n, std::max(m.circle_radius_m, out.ring_radius_m), spacing);
+
+  std::vector<Eigen::Vector3d> slots(n);
+  std::vector<double> slot_angle(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    slot_angle[j] = m.ring_phase_rad + 2.0 * kPi * static_cast<double>(j) / static_cast<double>(n);
+    slots[j] = m.target_w + out.ring_radius_m * Eigen::Vector3d(std::cos(slot_angle[j]), std::sin(slot_angle[j]), 0.0);
+  }
+  const std::vector<std::size_t> assignment = assign_min_sum_squared(starts, slots);
+  out.planned_min_separation_m =
+      n < 2 ? std::numeric_limits<double>::infinity() : synchronized_min_separation(starts, slots, assignment);
+
+  out.vehicles.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    VehiclePlan& vp = out.vehicles[i];
+    vp.vehicle_id = static_cast<std::uint32_t>(i);
+    vp.contact_w = slots[assignment[i]];
+    vp.yaw_ref_rad = m.yaw_ref_rad;
+    vp.phases.push_back(Phase{m.t0_s, m.t_b_s, hold_at(vp.contact_w)});
+    if (m.circle_after) {
+      // Second TBG phase: from the contact point onto the circle slot radially
+      // outside it. Slots keep their angular spacing on the circle, so for two
+      // vehicles they stay in opposite phase and never meet.
+      OrbitSpec c;
+      c.center_w = m.target_w;
+      c.axis_a_w = Eigen::Vector3d::UnitX();
+      c.axis_b_w = Eigen::Vector3d::UnitY();
+      c.radius_m = out.circle_radius_m;
+      c.rate_radps = m.circle_rate_radps;
+      c.phase0_rad = slot_angle[assignment[i]];
+      c.t_ref_s = m.t_b_s;
+      vp.phases.push_back(Phase{m.t_b_s, m.t_b_s + m.circle_capture_s, c});
+    }
+  }
+  return out;
+}
+
+PlanResult plan_track(const TrackMission& m, std::size_t n) {
+  if (n == 0) throw std::invalid_argument("track mission: no vehicles");
+  if (!(m.t_b_s > m.t0_s)) throw std::invalid_argument("track mission: t_b must be after t0");
+  PlanResult out;
+  out.vehicles.resize(n);
+  out.planned_min_separation_m = n < 2 ? std::numeric_limits<double>::infinity() : m.formation_offset_w.norm();
+  for (std::size_t i = 0; i < n; ++i) {
+    VehiclePlan& vp = out.vehicles[i];
+    vp.vehicle_id = static_cast<std::uint32_t>(i);
+    OrbitSpec o = m.orbit;
+    o.center_w += static_cast<double>(i) * m.formation_offset_w;
+    vp.contact_w = sample(o, m.t_b_s).p_w;
+    vp.yaw_ref_rad = m.yaw_ref_rad;
+    vp.phases.push_back(Phase{m.t0_s, m.t_b_s, o});
+  }
+  return out;
+}
+
+}  // namespace kairos::plan

@@ -1,0 +1,73 @@
+// The `controller:` section of a scenario file -> control::ControllerParams.
+// Units and meaning of every field: agent/control/include/kairos/control/*.hpp.
+#include "yaml_section.hpp"
+
+namespace kairos::scenario::detail {
+
+namespace {
+control::Switching switching(Section& s, control::Switching fallback) {
+  const std::string v = s.choice("switching", fallback == control::Switching::kSign ? "sgn" : "sat", {"sgn", "sat"});
+  return v == "sgn" ? control::Switching::kSign : control::Switching::kSaturation;
+}
+}  // namespace
+
+void parse_controller_section(Section& c, control::ControllerParams& p) {
+  const std::string preset = c.choice("preset", "catch", {"catch", "aggressive"});
+  p = preset == "catch" ? control::catch_gains() : control::aggressive_gains();
+
+  p.u_dot_source = c.choice("u_dot_source", p.u_dot_source == control::UDotSource::kPaperSwitching ? "paper" : "filtered",
+                            {"filtered", "paper"}) == "paper"
+                       ? control::UDotSource::kPaperSwitching
+                       : control::UDotSource::kFilteredDerivative;
+  p.thrust_mode = c.choice("thrust_mode", p.thrust_mode == control::ThrustMode::kProjected ? "projected" : "norm",
+                           {"norm", "projected"}) == "projected"
+                      ? control::ThrustMode::kProjected
+                      : control::ThrustMode::kNorm;
+  p.u_filter_hz = c.positive("u_filter_hz", p.u_filter_hz);
+  p.u_filter_zeta = c.positive("u_filter_zeta", p.u_filter_zeta);
+  p.direction_from_filtered_u = c.flag("direction_from_filtered_u", p.direction_from_filtered_u);
+
+  Section pos = c.section("position");
+  auto& P = p.position;
+  P.kd = pos.vec3("kd", P.kd);
+  P.alpha = pos.vec3("alpha", P.alpha);
+  P.gamma = pos.vec3("gamma", P.gamma);
+  if ((P.kd.array() <= 0).any() || (P.alpha.array() <= 0).any() || (P.gamma.array() <= 0).any())
+    pos.fail("kd", "kd, alpha and gamma must be positive on every axis");
+  P.k = pos.positive("k", P.k);
+  P.switching = switching(pos, P.switching);
+  P.phi = pos.positive("phi", P.phi);
+  P.tbg_delta = pos.number("tbg_delta", P.tbg_delta, 1e-9, 0.5);
+  P.tbg_epsilon = pos.number("tbg_epsilon", P.tbg_epsilon, 0.0, 1.0);
+  P.zero_p = pos.number("zero_p", P.zero_p, 0.0);
+  pos.finish();
+
+  Section att = c.section("attitude");
+  auto& A = p.attitude;
+  A.kd = att.vec3("kd", A.kd);
+  A.gamma = att.vec3("gamma", A.gamma);
+  if ((A.kd.array() <= 0).any() || (A.gamma.array() <= 0).any())
+    att.fail("kd", "kd and gamma must be positive on every axis");
+  A.alpha = att.positive("alpha", A.alpha);
+  A.k = att.positive("k", A.k);
+  A.switching = switching(att, A.switching);
+  A.phi = att.positive("phi", A.phi);
+  A.tbg_s = att.number("tbg_s", A.tbg_s, 0.0, 100.0);
+  A.tbg_delta = att.number("tbg_delta", A.tbg_delta, 1e-9, 0.5);
+  A.tbg_epsilon = att.number("tbg_epsilon", A.tbg_epsilon, 0.0, 1.0);
+  A.q0e_min = att.number("q0e_min", A.q0e_min, 1e-3, 1.0);
+  A.zero_p = att.number("zero_p", A.zero_p, 0.0);
+  att.finish();
+
+  Section des = c.section("desired");
+  auto& D = p.desired;
+  D.thrust_zero_n = des.number("thrust_zero_n", D.thrust_zero_n, 0.0);
+  D.heading_gain = des.number("heading_gain", D.heading_gain, 0.0);
+  D.heading_rate_max = des.number("heading_rate_max", D.heading_rate_max, 0.0);
+  D.upright_full = des.number("upright_full", D.upright_full, -1.0, 1.0);
+  D.upright_none = des.number("upright_none", D.upright_none, -1.0, 1.0);
+  if (!(D.upright_none < D.upright_full)) des.fail("upright_none", "must be below upright_full");
+  des.finish();
+}
+
+}  // namespace kairos::scenario::detail

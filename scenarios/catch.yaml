@@ -1,0 +1,74 @@
+# Cooperative catch (paper section V-A): two quadrotors from different initial
+# conditions meet around a floating balloon at (1, 1, 1) m at exactly t_b = 5 s,
+# each at its own contact point on a ring around it; then a second TBG phase
+# brings both onto the paper's circle (radius 0.5 m, 1 rad/s) in opposite
+# phase. Disturbance force and torque from t = 5 s; white sensor noise.
+description: two-vehicle cooperative catch of a balloon at (1, 1, 1) m at t_b = 5 s
+
+sim:
+  dt_s: 0.001          # fixed RK4 step and controller sample time [s]
+  duration_s: 12.0     # [s]
+  seed: 1              # sensor noise and spawned initial conditions
+  log_hz: 1000         # trajectory.csv rows per simulated second
+
+airframe:              # the plant only: the controller never sees these
+  mass_kg: 0.5
+  inertia_kgm2: [[5.8e-3, -1.2e-4, 2.0e-4], [-1.2e-4, 6.1e-3, -1.5e-4], [2.0e-4, -1.5e-4, 1.0e-2]]
+  cop_offset_b_m: [0.01, -0.005, 0.03]   # where F_ext acts, body frame [m]
+
+disturbance:           # wind from t = 5 s: constant + 0.5 Hz gust
+  start_s: 5.0
+  force_w_n: [0.3, -0.2, 0.1]
+  force_amplitude_w_n: [0.1, 0.1, 0.05]
+  torque_b_nm: [5.0e-3, -3.0e-3, 2.0e-3]
+  torque_amplitude_b_nm: [2.0e-3, 2.0e-3, 1.0e-3]
+  frequency_hz: 0.5
+
+noise:                 # white, zero mean; motion-capture class sensors
+  position_m: 0.001
+  velocity_mps: 0.005
+  attitude_rad: 0.0017   # 0.1 deg
+  rate_radps: 0.005
+
+controller:            # model-free quaternion SMC + TBG (agent/control)
+  preset: catch        # gain set of agent/control/src/gains.cpp; keys below override it
+  position:
+    tbg_delta: 1.0e-3  # z(t_b)/z(t0) = (delta/(1+delta))^(1+eps)
+    tbg_epsilon: 0.1
+
+mission:
+  type: catch
+  target_w_m: [1.0, 1.0, 1.0]   # the balloon
+  t0_s: 0.0
+  t_b_s: 5.0                    # meeting time
+  ring_radius_m: 0.25           # contact points on a ring around the target
+  safety_distance_m: 0.3
+  circle:                       # after t_b: the paper's circle around the target
+    enabled: true
+    radius_m: 0.5
+    rate_radps: 1.0
+    capture_s: 3.0              # second TBG window [t_b, t_b + 3 s]
+
+agents: 2
+vehicles:
+  - position_w_m: [-0.6, -0.3, 0.4]
+    roll_deg: 5.0
+    yaw_deg: 30.0
+  - position_w_m: [2.7, 2.2, 0.6]
+    pitch_deg: -8.0
+    yaw_deg: -60.0
+    rates_b_radps: [0.2, -0.1, 0.3]
+
+spawn:                 # initial conditions when --agents exceeds the list above
+  ring_gap_min_m: 1.0
+  ring_gap_max_m: 3.0
+  altitude_jitter_m: 0.5
+  tilt_max_deg: 15.0
+  yaw_max_deg: 120.0
+  rate_max_radps: 0.5
+
+success:
+  arrival_error_max_m: 0.005    # every vehicle within 5 mm of its contact point at t_b
+  arrival_ratio_max: 2.0e-3     # e(t_b)/e(t0)
+  rms_after_tb_max_m: 0.005     # on the circle, after the second TBG window
+  check_separation: true        # min pairwise distance >= safety_distance_m

@@ -1,0 +1,38 @@
+// Seeded white sensor noise on the measured state.
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+#include "kairos/core/state.hpp"
+
+namespace kairos::dynamics {
+
+/// Standard deviations of zero-mean white Gaussian noise, per axis.
+struct NoiseParams {
+  double position_m = 0.0;
+  double velocity_mps = 0.0;
+  double attitude_rad = 0.0;  ///< small body-frame rotation applied to q
+  double rate_radps = 0.0;
+  bool enabled() const {
+    return position_m > 0 || velocity_mps > 0 || attitude_rad > 0 || rate_radps > 0;
+  }
+};
+
+/// One generator per vehicle, seeded from (run seed, vehicle id), so the
+/// measurement sequence of a vehicle does not depend on how many others exist
+/// or in which order they are processed (needed for lockstep determinism).
+class SensorNoise {
+ public:
+  SensorNoise(const NoiseParams& params, std::uint64_t seed, std::uint32_t vehicle_id);
+  /// The measured state for this step (draws 12 normal numbers when enabled).
+  core::VehicleState measure(const core::VehicleState& truth);
+
+ private:
+  double draw(double sigma);
+  NoiseParams params_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+}  // namespace kairos::dynamics

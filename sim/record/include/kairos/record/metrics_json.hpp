@@ -1,0 +1,30 @@
+// metrics.json: the run's figures, read by other tools. Field names are a
+// contract: keep them, add new ones freely.
+#pragma once
+
+#include <string>
+
+#include "kairos/record/recorder.hpp"
+
+namespace kairos::record {
+
+struct RunInfo {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  std::size_t agents = 0;
+  std::string mode;    ///< "inprocess", "lockstep" or "realtime"
+  std::string dds;     ///< "none" in process, else the vendor(s)
+  double wall_s = 0.0;
+  double safety_distance_m = 0.0;
+  double ring_radius_m = 0.0;
+  double planned_min_separation_m = 0.0;
+  double t_b_s = 0.0;
+  bool success = false;
+  std::string failure;  ///< why success is false ("" when it is true)
+  std::string exit_reason = "completed";
+};
+
+/// Writes metrics.json (atomically: a temporary file renamed into place).
+void write_metrics_json(const std::string& path, const RunInfo& info, const RunMetrics& metrics);
+
+}  // namespace kairos::record

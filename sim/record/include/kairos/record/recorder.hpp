@@ -1,0 +1,106 @@
+// Run recording: trajectory.csv (true and measured state, command, reference,
+// per logged step and vehicle) and the figures of metrics.json. The metrics
+// are computed from every step (not only logged ones) and from the TRUE state.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "kairos/core/state.hpp"
+#include "kairos/plan/trajectory.hpp"
+
+namespace kairos::record {
+
+inline constexpr double kUnlimited = std::numeric_limits<double>::infinity();
+
+/// What a scenario calls a success (any unset bound is not checked).
+struct SuccessCriteria {
+  double arrival_error_max_m = kUnlimited;   ///< every e(t_b) <= this
+  double arrival_ratio_max = kUnlimited;     ///< every e(t_b)/e(t0) <= this
+  double rms_after_tb_max_m = kUnlimited;    ///< every RMS error after the last TBG window
+  int min_full_flips = 0;                    ///< every vehicle flips at least this often
+  double safety_distance_m = 0.0;            ///< min pairwise distance >= this
+};
+
+struct VehicleMetrics {
+  std::uint32_t id = 0;
+  double initial_error_m = 0.0;          ///< |p(t0) - contact|
+  double arrival_error_m = kUnlimited;   ///< |p(t_b) - contact| (true state)
+  double arrival_attitude_error_deg = kUnlimited;  ///< angle to level attitude with yaw_ref at t_b
+  double rms_error_after_tb_m = 0.0;     ///< after the last TBG window
+  double max_error_after_tb_m = 0.0;
+  double thrust_min_n = kUnlimited, thrust_max_n = -kUnlimited;
+  double max_tilt_deg = 0.0;
+  int full_flips = 0;                    ///< full turns of the thrust axis
+  double takeoff_drop_m = 0.0;           ///< deepest fall below the start height in the first second
+  bool diverged = false;
+  // Filled by the distributed sim (zero in process):
+  std::uint64_t late_commands = 0, missing_commands = 0, rejected_commands = 0;
+  bool lost = false;
+  std::string lost_reason;
+  double lost_at_s = -1.0;
+};
+
+struct RunMetrics {
+  std::vector<VehicleMetrics> vehicles;
+  double min_separation_m = kUnlimited;
+  double min_separation_t_s = 0.0;
+  double sim_s = 0.0;
+  std::uint64_t steps = 0;
+};
+
+struct RecorderOptions {
+  std::string csv_path;           ///< empty: no CSV
+  std::uint64_t log_every = 1;    ///< write every n-th step
+  double dt_s = 1e-3;
+};
+
+class Recorder {
+ public:
+  Recorder(std::vector<plan::VehiclePlan> plans, const RecorderOptions& options);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  /// Step k (t = k dt): the true state the plant was in, what the sensors
+  /// reported, and the command the controllers answered with.
+  void record(std::uint64_t k, const std::vector<core::VehicleState>& truth,
+              const std::vector<core::VehicleState>& measured, const std::vector<core::Command>& commands);
+  /// Flushes the CSV (call on shutdown paths too: no produced data is lost).
+  void flush();
+
+  const RunMetrics& metrics() const { return metrics_; }
+  RunMetrics& metrics() { return metrics_; }
+  /// Final figures (RMS from the running sums).
+  RunMetrics finish();
+
+ private:
+  struct Acc {
+    double sum_sq_after = 0.0;
+    std::uint64_t n_after = 0;
+    Eigen::Vector3d last_b3 = Eigen::Vector3d::UnitZ();
+    Eigen::Vector3d turned = Eigen::Vector3d::Zero();  // accumulated rotation of b3 [rad]
+    double start_z = 0.0;
+  };
+  void update_separation(std::uint64_t k, const std::vector<core::VehicleState>& truth);
+
+  std::vector<plan::VehiclePlan> plans_;
+  RecorderOptions options_;
+  std::FILE* csv_ = nullptr;
+  std::string buffer_;
+  RunMetrics metrics_;
+  std::vector<Acc> acc_;
+  std::vector<std::pair<double, std::size_t>> sweep_;
+};
+
+/// Attitude a vehicle tracking `ref` ideally has: thrust axis along
+/// a_ref + g e_z, heading yaw_ref (used for the attitude-error figures only).
+Eigen::Vector3d ideal_thrust_axis(const plan::RefSample& ref);
+
+/// True when every vehicle meets the criteria and nobody diverged or was lost.
+bool meets(const RunMetrics& m, const SuccessCriteria& c, std::string* why = nullptr);
+
+}  // namespace kairos::record

@@ -1,0 +1,190 @@
+#include "kairos/record/recorder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "kairos/core/quaternion.hpp"
+
+namespace kairos::record {
+
+namespace {
+constexpr double kRadToDeg = 57.295779513082320876798154814105;
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+constexpr double kDivergedErrorM = 50.0;      // a vehicle this far off its reference is lost
+constexpr double kDivergedRateRadps = 200.0;  // or spinning this fast
+
+const char* kHeader =
+    "step,t_s,id,p_x,p_y,p_z,v_x,v_y,v_z,q_w,q_x,q_y,q_z,w_x,w_y,w_z,"
+    "pm_x,pm_y,pm_z,vm_x,vm_y,vm_z,qm_w,qm_x,qm_y,qm_z,wm_x,wm_y,wm_z,"
+    "thrust_n,tau_x,tau_y,tau_z,ref_x,ref_y,ref_z,err_m,att_err_deg\n";
+
+void append(std::string& b, double v) {
+  char tmp[32];
+  const int n = std::snprintf(tmp, sizeof tmp, "%.9g,", v);
+  b.append(tmp, static_cast<std::size_t>(n));
+}
+void append_state(std::string& b, const core::VehicleState& s) {
+  for (int i = 0; i < 3; ++i) append(b, s.p_w[i]);
+  for (int i = 0; i < 3; ++i) append(b, s.v_w[i]);
+  append(b, s.q_wb.w());
+  append(b, s.q_wb.x());
+  append(b, s.q_wb.y());
+  append(b, s.q_wb.z());
+  for (int i = 0; i < 3; ++i) append(b, s.omega_b[i]);
+}
+}  // namespace
+
+Eigen::Vector3d ideal_thrust_axis(const plan::RefSample& ref) {
+  const Eigen::Vector3d f = ref.a_w + Eigen::Vector3d(0.0, 0.0, core::kGravity);
+  const double n = f.norm();
+  return n > 1e-9 ? Eigen::Vector3d(f / n) : Eigen::Vector3d::UnitZ();
+}
+
+Recorder::Recorder(std::vector<plan::VehiclePlan> plans, const RecorderOptions& options)
+    : plans_(std::move(plans)), options_(options), acc_(plans_.size()) {
+  if (options_.log_every == 0) options_.log_every = 1;
+  metrics_.vehicles.resize(plans_.size());
+  for (std::size_t i = 0; i < plans_.size(); ++i) metrics_.vehicles[i].id = plans_[i].vehicle_id;
+  if (!options_.csv_path.empty()) {
+    csv_ = std::fopen(options_.csv_path.c_str(), "w");
+    if (!csv_) throw std::runtime_error("cannot write " + options_.csv_path + " (check that the run directory is writable)");
+    buffer_ = kHeader;
+  }
+}
+
+Recorder::~Recorder() {
+  flush();
+  if (csv_) std::fclose(csv_);
+}
+
+void Recorder::flush() {
+  if (csv_ && !buffer_.empty()) {
+    std::fwrite(buffer_.data(), 1, buffer_.size(), csv_);
+    std::fflush(csv_);
+    buffer_.clear();
+  }
+}
+
+void Recorder::update_separation(std::uint64_t k, const std::vector<core::VehicleState>& truth) {
+  const std::size_t n = truth.size();
+  if (n < 2) return;
+  double best = metrics_.min_separation_m;
+  if (n <= 16) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) best = std::min(best, (truth[i].p_w - truth[j].p_w).norm());
+  } else {
+    // Sweep and prune along x: only pairs closer in x than the best so far.
+    sweep_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) sweep_[i] = {truth[i].p_w.x(), i};
+    std::sort(sweep_.begin(), sweep_.end());
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n && sweep_[b].first - sweep_[a].first < best; ++b)
+        best = std::min(best, (truth[sweep_[a].second].p_w - truth[sweep_[b].second].p_w).norm());
+  }
+  if (best < metrics_.min_separation_m) {
+    metrics_.min_separation_m = best;
+    metrics_.min_separation_t_s = static_cast<double>(k) * options_.dt_s;
+  }
+}
+
+void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& truth,
+                      const std::vector<core::VehicleState>& measured, const std::vector<core::Command>& commands) {
+  const double t = static_cast<double>(k) * options_.dt_s;
+  const bool log = csv_ && (k % options_.log_every == 0);
+  for (std::size_t i = 0; i < plans_.size(); ++i) {
+    const plan::VehiclePlan& vp = plans_[i];
+    VehicleMetrics& m = metrics_.vehicles[i];
+    Acc& a = acc_[i];
+    const core::VehicleState& x = truth[i];
+    const plan::RefSample ref =
+        vp.phases.empty() ? plan::RefSample{} : plan::sample(vp.phases[vp.active_phase(t)].orbit, t);
+    const double err = (x.p_w - ref.p_w).norm();
+    const Eigen::Vector3d b3 = x.q_wb * Eigen::Vector3d::UnitZ();
+    const double att_err_deg = std::acos(std::clamp(b3.dot(ideal_thrust_axis(ref)), -1.0, 1.0)) * kRadToDeg;
+
+    if (k == 0) {
+      m.initial_error_m = (x.p_w - vp.contact_w).norm();
+      a.start_z = x.p_w.z();
+      a.last_b3 = b3;
+    }
+    const double t_b = vp.phases.empty() ? 0.0 : vp.phases.front().t_tbg_end_s;
+    if (k == static_cast<std::uint64_t>(std::llround(t_b / options_.dt_s))) {
+      m.arrival_error_m = (x.p_w - vp.contact_w).norm();
+      m.arrival_attitude_error_deg = core::attitude_angle(x.q_wb, core::quat_from_rpy(0.0, 0.0, vp.yaw_ref_rad)) * kRadToDeg;
+    }
+    if (t > vp.last_tbg_end_s()) {
+      a.sum_sq_after += err * err;
+      ++a.n_after;
+      m.max_error_after_tb_m = std::max(m.max_error_after_tb_m, err);
+    }
+    if (t <= 1.0) m.takeoff_drop_m = std::max(m.takeoff_drop_m, a.start_z - x.p_w.z());
+    m.thrust_min_n = std::min(m.thrust_min_n, commands[i].thrust_n);
+    m.thrust_max_n = std::max(m.thrust_max_n, commands[i].thrust_n);
+    m.max_tilt_deg = std::max(m.max_tilt_deg, std::acos(std::clamp(b3.z(), -1.0, 1.0)) * kRadToDeg);
+    // Rotation of the thrust axis since the last step, accumulated as a
+    // vector: a loop in a vertical plane adds 2 pi about that plane's normal
+    // per turn, while hover wobble cancels out.
+    const Eigen::Vector3d c = a.last_b3.cross(b3);
+    const double sn = c.norm();
+    if (sn > 0.0) a.turned += (std::atan2(sn, a.last_b3.dot(b3)) / sn) * c;
+    a.last_b3 = b3;
+    m.full_flips = static_cast<int>(std::floor(a.turned.norm() / kTwoPi + 1e-9));
+    if (!m.diverged && (!x.p_w.allFinite() || !x.omega_b.allFinite() || err > kDivergedErrorM ||
+                        x.omega_b.norm() > kDivergedRateRadps))
+      m.diverged = true;
+
+    if (log) {
+      char head[64];
+      const int n = std::snprintf(head, sizeof head, "%llu,%.9g,%u,", static_cast<unsigned long long>(k), t, vp.vehicle_id);
+      buffer_.append(head, static_cast<std::size_t>(n));
+      append_state(buffer_, x);
+      append_state(buffer_, measured[i]);
+      append(buffer_, commands[i].thrust_n);
+      for (int j = 0; j < 3; ++j) append(buffer_, commands[i].torque_b[j]);
+      for (int j = 0; j < 3; ++j) append(buffer_, ref.p_w[j]);
+      append(buffer_, err);
+      append(buffer_, att_err_deg);
+      buffer_.back() = '\n';
+    }
+  }
+  update_separation(k, truth);
+  metrics_.steps = k + 1;
+  metrics_.sim_s = t;
+  if (buffer_.size() > (1u << 20)) flush();
+}
+
+RunMetrics Recorder::finish() {
+  flush();
+  for (std::size_t i = 0; i < acc_.size(); ++i) {
+    metrics_.vehicles[i].rms_error_after_tb_m =
+        acc_[i].n_after ? std::sqrt(acc_[i].sum_sq_after / static_cast<double>(acc_[i].n_after)) : 0.0;
+  }
+  return metrics_;
+}
+
+bool meets(const RunMetrics& m, const SuccessCriteria& c, std::string* why) {
+  auto fail = [&](const std::string& s) {
+    if (why) *why = s;
+    return false;
+  };
+  for (const VehicleMetrics& v : m.vehicles) {
+    const std::string who = "vehicle " + std::to_string(v.id) + ": ";
+    if (v.lost) return fail(who + "lost (" + v.lost_reason + ")");
+    if (v.diverged) return fail(who + "diverged");
+    if (!(v.arrival_error_m <= c.arrival_error_max_m))
+      return fail(who + "arrival error " + std::to_string(v.arrival_error_m) + " m above " + std::to_string(c.arrival_error_max_m));
+    if (v.initial_error_m > 0 && !(v.arrival_error_m / v.initial_error_m <= c.arrival_ratio_max))
+      return fail(who + "e(t_b)/e0 above " + std::to_string(c.arrival_ratio_max));
+    if (!(v.rms_error_after_tb_m <= c.rms_after_tb_max_m))
+      return fail(who + "RMS error after t_b " + std::to_string(v.rms_error_after_tb_m) + " m above " + std::to_string(c.rms_after_tb_max_m));
+    if (v.full_flips < c.min_full_flips)
+      return fail(who + std::to_string(v.full_flips) + " full flips, fewer than " + std::to_string(c.min_full_flips));
+  }
+  if (m.vehicles.size() > 1 && !(m.min_separation_m >= c.safety_distance_m))
+    return fail("min separation " + std::to_string(m.min_separation_m) + " m below the safety distance");
+  if (why) why->clear();
+  return true;
+}
+
+}  // namespace kairos::record

@@ -1,0 +1,9 @@
+# In-process scenario runs through the real `kairos` command line.
+add_executable(test_inprocess_runs test_inprocess_runs.cpp)
+target_link_libraries(test_inprocess_runs PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_inprocess_runs PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_inprocess_runs PRIVATE KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(test_inprocess_runs kairos)
+kairos_warnings(test_inprocess_runs)
+gtest_discover_tests(test_inprocess_runs PROPERTIES LABELS "inprocess" TIMEOUT 300)
