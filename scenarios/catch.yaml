@@ -30,11 +30,26 @@ noise:                 # white, zero mean; motion-capture class sensors
   attitude_rad: 0.0017   # 0.1 deg
   rate_radps: 0.005
 
-controller:            # model-free quaternion SMC + TBG (agent/control)
-  preset: catch        # gain set of agent/control/src/gains.cpp; keys below override it
-  position:
-    tbg_delta: 1.0e-3  # z(t_b)/z(t0) = (delta/(1+delta))^(1+eps)
+controller:            # model-free quaternion SMC + TBG (agent/control); no m, no J in here
+  preset: catch        # start from agent/control/src/gains.cpp catch_gains(); keys below override
+  u_filter_hz: 10.0    # u is low-passed before building T_d, q_d and u' (rejects sensor noise)
+  position:            # eqs (41)-(51), per axis
+    kd: 15.0           # K_bar_d [N s/m]
+    alpha: 8.0         # alpha_bar after the TBG windows [1/s]
+    gamma: 5.0         # gamma_bar [m/s^2]: K_d gamma = 75 N/s lifts the weight within ~0.1 s of t0
+    k: 10.0            # k_bar of S_bar_d [1/s]
+    switching: sat     # sat(x/phi) (sgn: the paper's, chatters with noise)
+    phi: 0.5           # [m/s]
+    tbg_delta: 1.0e-3  # z(t_b)/z(t0) = (delta/(1+delta))^(1+eps) = 5e-4
     tbg_epsilon: 0.1
+  attitude:            # eqs (4)-(23)
+    kd: 0.8            # K_d [N m s/rad]
+    alpha: 50.0        # [1/s]
+    gamma: 20.0        # [rad/s^2]
+    k: 20.0            # [1/s]
+    switching: sat
+    phi: 1.0           # [rad/s]
+    tbg_s: 0.5         # attitude TBG window from t0 [s]
 
 mission:
   type: catch

@@ -125,16 +125,6 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
   record::write_metrics_json(o.out_dir + "/metrics.json", info, m);
   if (o.plot) render_plot(o.out_dir);
 
-  std::printf("kairos: %s, %zu vehicle(s), in process: %s\n", s.name.c_str(), rs.agents,
-              info.success ? "success" : ("FAILED: " + info.failure).c_str());
-  for (const auto& v : m.vehicles) {
-    if (v.id >= 8 && rs.agents > 10) continue;
-    std::printf("  vehicle %u: e(t_b) = %.3f mm, RMS after t_b = %.3f mm, flips = %d\n", v.id, v.arrival_error_m * 1e3,
-                v.rms_error_after_tb_m * 1e3, v.full_flips);
-  }
-  if (rs.agents > 1) std::printf("  min separation = %.3f m\n", m.min_separation_m);
-  std::printf("  %.1f s simulated in %.2f s (%.1fx real time); run directory: %s\n", m.sim_s, wall_s, m.sim_s / wall_s,
-              o.out_dir.c_str());
   if (exit_reason == "interrupted") return kExitInterrupted;
   return info.success ? kExitOk : kExitCriteria;
 }

@@ -62,6 +62,8 @@ void parse_controller_section(Section& c, control::ControllerParams& p) {
   Section des = c.section("desired");
   auto& D = p.desired;
   D.thrust_zero_n = des.number("thrust_zero_n", D.thrust_zero_n, 0.0);
+  D.tilt_rate_max = des.positive("tilt_rate_max", D.tilt_rate_max);
+  D.thrust_full_n = des.positive("thrust_full_n", D.thrust_full_n);
   D.heading_gain = des.number("heading_gain", D.heading_gain, 0.0);
   D.heading_rate_max = des.number("heading_rate_max", D.heading_rate_max, 0.0);
   D.upright_full = des.number("upright_full", D.upright_full, -1.0, 1.0);

@@ -54,7 +54,9 @@ PlanResult plan_catch(const CatchMission& m, const std::vector<Eigen::Vector3d>&
       c.axis_a_w = Eigen::Vector3d::UnitX();
       c.axis_b_w = Eigen::Vector3d::UnitY();
       c.radius_m = out.circle_radius_m;
-      c.rate_radps = m.circle_rate_radps;
+      // A circle grown for a large swarm keeps the configured circle's speed
+      // (radius x rate), not its angular rate.
+      c.rate_radps = m.circle_rate_radps * (m.circle_radius_m > 0 ? m.circle_radius_m / out.circle_radius_m : 1.0);
       c.phase0_rad = slot_angle[assignment[i]];
       c.t_ref_s = m.t_b_s;
       vp.phases.push_back(Phase{m.t_b_s, m.t_b_s + m.circle_capture_s, c});

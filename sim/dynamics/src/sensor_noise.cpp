@@ -1,21 +1,95 @@
 #include "kairos/dynamics/sensor_noise.hpp"
 
+#include <cmath>
+
 #include "kairos/core/quaternion.hpp"
 
 namespace kairos::dynamics {
 
-SensorNoise::SensorNoise(const NoiseParams& params, std::uint64_t seed, std::uint32_t vehicle_id)
-    : params_(params) {
-  // Distinct, reproducible stream per (seed, vehicle): seed_seq mixes both words.
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), vehicle_id, 0x6b61u};
-  rng_.seed(seq);
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t& x) {
+  std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
 }
+std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+// Ziggurat tables for 128 layers: x[i] are the layer edges, r[i] = x[i+1]/x[i].
+constexpr int kLayers = 128;
+constexpr double kR = 3.442619855899;         // start of the tail
+constexpr double kV = 9.91256303526217e-3;    // area of each layer
+struct Tables {
+  double x[kLayers + 1];
+  double r[kLayers];
+  Tables() {
+    double f = std::exp(-0.5 * kR * kR);
+    x[0] = kV / f;
+    x[1] = kR;
+    x[kLayers] = 0.0;
+    for (int i = 2; i < kLayers; ++i) {
+      x[i] = std::sqrt(-2.0 * std::log(kV / x[i - 1] + f));
+      f = std::exp(-0.5 * x[i] * x[i]);
+    }
+    for (int i = 0; i < kLayers; ++i) r[i] = x[i + 1] / x[i];
+  }
+};
+const Tables& tables() {
+  static const Tables t;
+  return t;
+}
+
+}  // namespace
+
+NormalRng::NormalRng(std::uint64_t seed) {
+  for (auto& s : s_) s = splitmix64(seed);
+}
+
+std::uint64_t NormalRng::next() {  // xoshiro256** (Blackman & Vigna)
+  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+  const std::uint64_t t = s_[1] << 17;
+  s_[2] ^= s_[0];
+  s_[3] ^= s_[1];
+  s_[1] ^= s_[2];
+  s_[0] ^= s_[3];
+  s_[2] ^= t;
+  s_[3] = rotl(s_[3], 45);
+  return result;
+}
+
+double NormalRng::uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }
+
+double NormalRng::normal() {
+  const Tables& T = tables();
+  for (;;) {
+    const std::uint64_t bits = next();
+    const int i = static_cast<int>(bits & 0x7f);
+    const double u = 2.0 * ((static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53) - 1.0;  // (-1, 1)
+    if (std::fabs(u) < T.r[i]) return u * T.x[i];  // inside a rectangle: most draws end here
+    if (i == 0) {                                   // the tail beyond kR
+      double x, y;
+      do {
+        x = std::log(uniform()) / kR;
+        y = std::log(uniform());
+      } while (-2.0 * y < x * x);
+      return u < 0 ? x - kR : kR - x;
+    }
+    const double x = u * T.x[i];  // in a wedge: accept under the density
+    const double f0 = std::exp(-0.5 * (T.x[i] * T.x[i] - x * x));
+    const double f1 = std::exp(-0.5 * (T.x[i + 1] * T.x[i + 1] - x * x));
+    if (f1 + uniform() * (f0 - f1) < 1.0) return x;
+  }
+}
+
+SensorNoise::SensorNoise(const NoiseParams& params, std::uint64_t seed, std::uint32_t vehicle_id)
+    : params_(params), rng_(seed * 0x9e3779b97f4a7c15ULL ^ (static_cast<std::uint64_t>(vehicle_id) << 32 | 0x6b61u)) {}
 
 // Always consume one number, whatever sigma: measure() then draws exactly 12
 // per call as the header promises, so one channel's realisation does not
 // change when another channel's sigma is switched on or off.
 double SensorNoise::draw(double sigma) {
-  const double n = normal_(rng_);
+  const double n = rng_.normal();
   return sigma > 0.0 ? sigma * n : 0.0;
 }
 

@@ -101,7 +101,6 @@ void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& tr
         vp.phases.empty() ? plan::RefSample{} : plan::sample(vp.phases[vp.active_phase(t)].orbit, t);
     const double err = (x.p_w - ref.p_w).norm();
     const Eigen::Vector3d b3 = x.q_wb * Eigen::Vector3d::UnitZ();
-    const double att_err_deg = std::acos(std::clamp(b3.dot(ideal_thrust_axis(ref)), -1.0, 1.0)) * kRadToDeg;
 
     if (k == 0) {
       m.initial_error_m = (x.p_w - vp.contact_w).norm();
@@ -121,7 +120,7 @@ void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& tr
     if (t <= 1.0) m.takeoff_drop_m = std::max(m.takeoff_drop_m, a.start_z - x.p_w.z());
     m.thrust_min_n = std::min(m.thrust_min_n, commands[i].thrust_n);
     m.thrust_max_n = std::max(m.thrust_max_n, commands[i].thrust_n);
-    m.max_tilt_deg = std::max(m.max_tilt_deg, std::acos(std::clamp(b3.z(), -1.0, 1.0)) * kRadToDeg);
+    a.min_b3_z = std::min(a.min_b3_z, b3.z());  // the largest tilt, as its cosine
     // Rotation of the thrust axis since the last step, accumulated as a
     // vector: a loop in a vertical plane adds 2 pi about that plane's normal
     // per turn, while hover wobble cancels out.
@@ -144,7 +143,7 @@ void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& tr
       for (int j = 0; j < 3; ++j) append(buffer_, commands[i].torque_b[j]);
       for (int j = 0; j < 3; ++j) append(buffer_, ref.p_w[j]);
       append(buffer_, err);
-      append(buffer_, att_err_deg);
+      append(buffer_, std::acos(std::clamp(b3.dot(ideal_thrust_axis(ref)), -1.0, 1.0)) * kRadToDeg);
       buffer_.back() = '\n';
     }
   }
@@ -157,6 +156,7 @@ void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& tr
 RunMetrics Recorder::finish() {
   flush();
   for (std::size_t i = 0; i < acc_.size(); ++i) {
+    metrics_.vehicles[i].max_tilt_deg = std::acos(std::clamp(acc_[i].min_b3_z, -1.0, 1.0)) * kRadToDeg;
     metrics_.vehicles[i].rms_error_after_tb_m =
         acc_[i].n_after ? std::sqrt(acc_[i].sum_sq_after / static_cast<double>(acc_[i].n_after)) : 0.0;
   }

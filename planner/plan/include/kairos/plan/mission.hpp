@@ -29,7 +29,8 @@ struct CatchMission {
   /// After t_b: circle around the target (paper: radius 0.5 m, 1 rad/s).
   bool circle_after = true;
   double circle_radius_m = 0.5;
-  double circle_rate_radps = 1.0;
+  double circle_rate_radps = 1.0;  ///< at circle_radius_m; a grown circle keeps the speed
+
   double circle_capture_s = 3.0;  ///< length of the second TBG window [s]
 };
 

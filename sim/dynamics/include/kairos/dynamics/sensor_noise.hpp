@@ -2,7 +2,6 @@
 #pragma once
 
 #include <cstdint>
-#include <random>
 
 #include "kairos/core/state.hpp"
 
@@ -19,6 +18,23 @@ struct NoiseParams {
   }
 };
 
+/// Standard normal numbers from xoshiro256** and the ziggurat method
+/// (Marsaglia & Tsang 2000, in Doornik's 2005 formulation). Written out here,
+/// rather than std::normal_distribution, for two reasons: the standard leaves
+/// that distribution's algorithm to the library, so the same seed could give
+/// different noise (and trajectories) with another standard library; and the
+/// ziggurat needs no log/sin per draw (1000 vehicles draw 12 numbers a step).
+class NormalRng {
+ public:
+  explicit NormalRng(std::uint64_t seed = 1);
+  double normal();
+  double uniform();  ///< in (0, 1)
+  std::uint64_t next();
+
+ private:
+  std::uint64_t s_[4];
+};
+
 /// One generator per vehicle, seeded from (run seed, vehicle id), so the
 /// measurement sequence of a vehicle does not depend on how many others exist
 /// or in which order they are processed (needed for lockstep determinism).
@@ -31,8 +47,7 @@ class SensorNoise {
  private:
   double draw(double sigma);
   NoiseParams params_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  NormalRng rng_;
 };
 
 }  // namespace kairos::dynamics

@@ -84,6 +84,7 @@ class Recorder {
     Eigen::Vector3d last_b3 = Eigen::Vector3d::UnitZ();
     Eigen::Vector3d turned = Eigen::Vector3d::Zero();  // accumulated rotation of b3 [rad]
     double start_z = 0.0;
+    double min_b3_z = 1.0;
   };
   void update_separation(std::uint64_t k, const std::vector<core::VehicleState>& truth);
 

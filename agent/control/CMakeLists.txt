@@ -1,0 +1,13 @@
+# agent/control: the model-free quaternion sliding-mode controller of the paper
+# (attitude SMC, position SMC, desired attitude from u, time base generator).
+# Pure code: Eigen and kairos_core only (no DDS, clocks, threads, I/O, logging).
+add_library(kairos_control STATIC
+  src/tbg.cpp
+  src/attitude_smc.cpp
+  src/position_smc.cpp
+  src/desired_attitude.cpp
+  src/controller.cpp
+  src/gains.cpp)
+target_include_directories(kairos_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kairos_control PUBLIC kairos_core)
+kairos_warnings(kairos_control)

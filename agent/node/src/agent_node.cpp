@@ -1,0 +1,235 @@
+#include "agent_node.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "kairos/node/common.hpp"
+#include "kairos/wire/wire.hpp"
+
+namespace kairos::agent_node {
+
+namespace msg = dds::msg;
+using namespace std::chrono_literals;
+
+std::optional<Fault> parse_fault(const std::string& text) {
+  Fault f;
+  if (text.empty() || text == "none") return f;
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) return std::nullopt;
+  const std::string kind = text.substr(0, colon), num = text.substr(colon + 1);
+  if (kind == "nan-at-step") f.kind = Fault::kNanAtStep;
+  else if (kind == "hang-at-step") f.kind = Fault::kHangAtStep;
+  else if (kind == "exit-at-step") f.kind = Fault::kExitAtStep;
+  else return std::nullopt;
+  try {
+    std::size_t used = 0;
+    f.step = std::stoull(num, &used);
+    if (used != num.size() || num.empty() || num[0] == '-') return std::nullopt;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  return f;
+}
+
+AgentNode::AgentNode(AgentOptions o, const std::atomic<bool>& stop) : o_(std::move(o)), stop_(stop) {
+  steps_ = node::last_step(o_.duration_s, o_.dt_s);
+  dds::ParticipantOptions po;
+  po.name = "kairos-agent-" + std::to_string(o_.id);
+  p_ = dds::make_participant(o_.vendor, o_.domain, po);
+  const std::string base = "kairos/vehicle/" + std::to_string(o_.id);
+  status_w_ = p_->create_writer<msg::AgentStatus>("kairos/status", dds::QosProfile::Status);
+  plan_r_ = p_->create_reader<msg::Plan>("kairos/plan", dds::QosProfile::Plan);
+  cmd_w_ = p_->create_writer<msg::Command>(base + "/command", dds::QosProfile::Command);
+  state_r_ = p_->create_reader<msg::VehicleState>(base + "/state", dds::QosProfile::State);
+}
+
+AgentNode::~AgentNode() {
+  state_r_.on_data({});
+  worker_stop_ = true;
+  cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void AgentNode::publish_status(std::uint8_t phase, const std::string& note) {
+  msg::AgentStatus st;
+  st.id = o_.id;
+  st.phase = phase;
+  {
+    std::lock_guard<std::mutex> l(mu_);
+    st.step = handled_;
+  }
+  st.set_note(note);
+  status_w_.write(st);
+}
+
+int AgentNode::wait_plan() {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o_.plan_timeout_s);
+  std::uint32_t seen_n = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (stop_.load()) return node::kExitInterrupted;
+    plan_r_.wait_for_data(50ms);
+    while (auto pl = plan_r_.take_one()) {
+      seen_n = pl->n_vehicles;
+      if (pl->n_vehicles <= o_.id) {
+        std::fprintf(stderr, "kairos-agent: vehicle id %u does not exist: the plan has %u vehicles (ids 0..%u)\n", o_.id,
+                     pl->n_vehicles, pl->n_vehicles ? pl->n_vehicles - 1 : 0);
+        publish_status(msg::AgentStatus::kError, "vehicle id does not exist in the plan");
+        status_w_.wait_for_acks(500ms);
+        return node::kExitUsage;
+      }
+      if (pl->vehicle_id == o_.id) {
+        try {
+          pilot_ = std::make_unique<agent::Pilot>(o_.controller, wire::from_msg(*pl));
+        } catch (const wire::WireError& e) {
+          std::fprintf(stderr, "kairos-agent: bad plan for vehicle %u: %s\n", o_.id, e.what());
+          publish_status(msg::AgentStatus::kError, "bad plan");
+          return node::kExitMiddleware;
+        }
+        return -1;
+      }
+    }
+  }
+  std::fprintf(stderr, "kairos-agent: vehicle %u: no plan within %.0f s%s (is kairos-planner running on domain %d?)\n",
+               o_.id, o_.plan_timeout_s, seen_n ? " (plans for other vehicles arrived)" : "", o_.domain);
+  return node::kExitMiddleware;
+}
+
+void AgentNode::drain_states() {
+  // Keep-last-1 reader: normally one sample; if several queued, the newest wins.
+  std::optional<msg::VehicleState> newest;
+  while (auto s = state_r_.take_one()) {
+    if (s->id != o_.id) continue;
+    if (!newest || s->step >= newest->step) newest = *s;
+  }
+  if (newest) handle(*newest);
+}
+
+void AgentNode::handle(const msg::VehicleState& s) {
+  std::lock_guard<std::mutex> hl(handle_mu_);
+  const std::int64_t now = dds::monotonic_ns();
+  {
+    std::lock_guard<std::mutex> l(mu_);
+    first_state_ = true;
+    last_state_ns_ = now;
+  }
+  if (hung_) return;
+  if (has_last_ && s.step <= last_step_) {
+    // The sim re-sent a state it holds no answer to (lost sample): repeat ours.
+    if (s.step == last_step_) cmd_w_.write(last_cmd_);
+    return;
+  }
+  if (o_.fault.kind == Fault::kExitAtStep && s.step >= o_.fault.step) {
+    std::fprintf(stderr, "kairos-agent: vehicle %u: fault injection: exiting at step %llu\n", o_.id,
+                 static_cast<unsigned long long>(s.step));
+    std::fflush(stderr);
+    _exit(1);
+  }
+  if (o_.fault.kind == Fault::kHangAtStep && s.step >= o_.fault.step) {
+    std::fprintf(stderr, "kairos-agent: vehicle %u: fault injection: hanging from step %llu (staying alive)\n", o_.id,
+                 static_cast<unsigned long long>(s.step));
+    hung_ = true;
+    return;
+  }
+  // Time from the step index, exactly as the in-process run: t = k * dt.
+  const double t = static_cast<double>(s.step) * o_.dt_s;
+  // Consecutive steps (lockstep): dt. Skipped steps (realtime): the elapsed sim time.
+  const double dt_used =
+      (!has_last_ || s.step == last_step_ + 1) ? o_.dt_s : static_cast<double>(s.step - last_step_) * o_.dt_s;
+  core::Command c = pilot_->update(t, dt_used, wire::from_msg(s));
+  if (o_.fault.kind == Fault::kNanAtStep && s.step == o_.fault.step) {
+    std::fprintf(stderr, "kairos-agent: vehicle %u: fault injection: NaN thrust at step %llu\n", o_.id,
+                 static_cast<unsigned long long>(s.step));
+    c.thrust_n = std::numeric_limits<double>::quiet_NaN();
+  }
+  last_cmd_ = wire::to_msg(o_.id, s.step, c, s.stamp_ns, dds::monotonic_ns());
+  cmd_w_.write(last_cmd_);
+  has_last_ = true;
+  last_step_ = s.step;
+  bool finished = false;
+  {
+    std::lock_guard<std::mutex> l(mu_);
+    handled_ = s.step;
+    finished = s.step >= steps_;
+    if (finished) done_ = true;
+  }
+  if (finished) cv_.notify_all();
+}
+
+int AgentNode::run() {
+  publish_status(msg::AgentStatus::kWaitingPlan, "waiting for plan");
+  if (const int rc = wait_plan(); rc >= 0) return rc;
+
+  if (o_.dispatch == Dispatch::kListener) {
+    // Low-latency path: the middleware thread runs the controller and writes.
+    state_r_.on_data([this] { drain_states(); });
+  } else {
+    state_r_.on_data([this] {
+      {
+        std::lock_guard<std::mutex> l(mu_);
+        data_pending_ = true;
+      }
+      cv_.notify_all();
+    });
+    worker_ = std::thread([this] {
+      while (!worker_stop_.load()) {
+        {
+          std::unique_lock<std::mutex> l(mu_);
+          cv_.wait_for(l, 50ms, [this] { return data_pending_ || worker_stop_.load(); });
+          data_pending_ = false;
+        }
+        drain_states();
+      }
+    });
+  }
+  drain_states();  // a state may already be queued
+  publish_status(msg::AgentStatus::kFlying, "ready");
+  const std::int64_t ready_ns = dds::monotonic_ns();
+
+  int rc = node::kExitOk;
+  std::int64_t last_status_ns = ready_ns;
+  for (;;) {
+    std::unique_lock<std::mutex> l(mu_);
+    cv_.wait_for(l, 50ms, [this] { return done_; });
+    if (done_) break;
+    const bool first = first_state_;
+    const std::int64_t last = last_state_ns_;
+    l.unlock();
+    if (stop_.load()) {
+      rc = node::kExitInterrupted;
+      break;
+    }
+    const std::int64_t now = dds::monotonic_ns();
+    if (!first && static_cast<double>(now - ready_ns) * 1e-9 > o_.plan_timeout_s) {
+      std::fprintf(stderr, "kairos-agent: vehicle %u: plan received but no state from kairos-sim within %.0f s\n", o_.id,
+                   o_.plan_timeout_s);
+      rc = node::kExitMiddleware;
+      break;
+    }
+    if (first && static_cast<double>(now - last) * 1e-9 > o_.idle_timeout_s) {
+      std::fprintf(stderr, "kairos-agent: vehicle %u: no state from kairos-sim for %.0f s (sim gone); stopping\n", o_.id,
+                   o_.idle_timeout_s);
+      rc = node::kExitMiddleware;
+      break;
+    }
+    if (now - last_status_ns > 500'000'000) {  // progress for monitors (step = last handled)
+      last_status_ns = now;
+      publish_status(msg::AgentStatus::kFlying, hung_ ? "hung (fault injection)" : "flying");
+    }
+  }
+  state_r_.on_data({});
+  worker_stop_ = true;
+  cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+  if (rc == node::kExitOk) {
+    publish_status(msg::AgentStatus::kDone, "done");
+    cmd_w_.wait_for_acks(1s);  // the last command must reach the sim before we leave
+    status_w_.wait_for_acks(500ms);
+  }
+  return rc;
+}
+
+}  // namespace kairos::agent_node

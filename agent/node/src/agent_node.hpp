@@ -1,0 +1,88 @@
+// The agent node: one vehicle's pilot behind DDS. Owns its readers/writers,
+// converts messages (kairos_wire) and holds the time logic; the controller
+// itself is the pure agent::Pilot, called exactly as the in-process run does
+// (t = step * dt computed from the step index, never taken from the wire).
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "kairos/agent/pilot.hpp"
+#include "kairos/control/controller.hpp"
+#include "kairos/dds/dds.hpp"
+
+namespace kairos::agent_node {
+
+/// Test hook (fault injection for the system tests; never used in a real run).
+struct Fault {
+  enum Kind { kNone, kNanAtStep, kHangAtStep, kExitAtStep } kind = kNone;
+  std::uint64_t step = 0;
+};
+/// Parses none | nan-at-step:K | hang-at-step:K | exit-at-step:K.
+std::optional<Fault> parse_fault(const std::string& text);
+
+enum class Dispatch { kListener, kThread };
+
+struct AgentOptions {
+  std::uint32_t id = 0;
+  control::ControllerParams controller;  ///< the scenario's controller section
+  double dt_s = 1e-3;
+  double duration_s = 10.0;
+  dds::Vendor vendor = dds::Vendor::Cyclone;
+  int domain = 0;
+  double plan_timeout_s = 60.0;
+  double idle_timeout_s = 10.0;
+  Fault fault;
+  Dispatch dispatch = Dispatch::kListener;
+};
+
+class AgentNode {
+ public:
+  AgentNode(AgentOptions o, const std::atomic<bool>& stop);
+  ~AgentNode();
+  AgentNode(const AgentNode&) = delete;
+  AgentNode& operator=(const AgentNode&) = delete;
+
+  /// Runs to the end; returns the process exit code.
+  int run();
+
+ private:
+  void publish_status(std::uint8_t phase, const std::string& note);
+  void drain_states();                                   // takes every state sample, handles the newest
+  void handle(const dds::msg::VehicleState& s);          // one state -> one command
+  int wait_plan();                                       // -1 on success, else exit code
+
+  AgentOptions o_;
+  const std::atomic<bool>& stop_;
+  std::uint64_t steps_ = 0;
+  std::unique_ptr<dds::Participant> p_;
+  dds::Writer<dds::msg::AgentStatus> status_w_;
+  dds::Reader<dds::msg::Plan> plan_r_;
+  dds::Reader<dds::msg::VehicleState> state_r_;
+  dds::Writer<dds::msg::Command> cmd_w_;
+  std::unique_ptr<agent::Pilot> pilot_;
+
+  std::mutex handle_mu_;  // serialises handle() (listener and thread paths)
+  bool has_last_ = false;
+  std::uint64_t last_step_ = 0;
+  dds::msg::Command last_cmd_{};
+  bool hung_ = false;
+
+  std::mutex mu_;  // guards the fields below (main thread <-> handler)
+  std::condition_variable cv_;
+  bool done_ = false;
+  bool data_pending_ = false;
+  bool first_state_ = false;
+  std::int64_t last_state_ns_ = 0;
+  std::uint64_t handled_ = 0;
+  std::thread worker_;
+  std::atomic<bool> worker_stop_{false};
+};
+
+}  // namespace kairos::agent_node

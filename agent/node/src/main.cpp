@@ -1,0 +1,76 @@
+// kairos-agent: one vehicle's controller process (see agent_node.hpp).
+//
+//   kairos-agent --id I --scenario F [--dds V] [--domain D] [--plan-timeout-s 60]
+//                [--idle-timeout-s 10] [--fault none|nan-at-step:K|hang-at-step:K|exit-at-step:K]
+//
+// --fault is a TEST HOOK for the system tests (fault injection), not a feature:
+//   nan-at-step:K   sends a NaN thrust at step K, then continues normally
+//   hang-at-step:K  stops answering from step K but stays alive
+//   exit-at-step:K  calls _exit(1) at step K (a crash: no clean DDS shutdown)
+// Exit codes: 0 answered the last step, 2 middleware / sim gone / no plan,
+// 3 usage (bad flags, bad scenario, id not in the plan), 130 SIGINT/SIGTERM.
+#include <cstdio>
+
+#include "agent_node.hpp"
+#include "kairos/node/common.hpp"
+#include "kairos/scenario/scenario.hpp"
+
+int main(int argc, char** argv) {
+  using namespace kairos;
+  node::mark_process_start();
+  CLI::App app{"kairos-agent: one quadrotor's model-free controller (quaternion SMC + TBG) over DDS", "kairos-agent"};
+  unsigned id = 0;
+  std::string scenario_path, fault_text = "none", dispatch = "listener";
+  node::DdsFlags dds_flags;
+  agent_node::AgentOptions o;
+  app.add_option("--id", id, "vehicle id (0-based)")->required();
+  app.add_option("--scenario", scenario_path, "scenario file (only controller, dt and duration are read)")->required();
+  node::add_dds_flags(app, dds_flags);
+  app.add_option("--plan-timeout-s", o.plan_timeout_s, "give up when no plan arrives within this (default 60)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--idle-timeout-s", o.idle_timeout_s, "exit when no state arrives for this long (default 10)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--fault", fault_text,
+                 "TEST HOOK (fault injection): none|nan-at-step:K|hang-at-step:K|exit-at-step:K (default none)");
+  app.add_option("--dispatch", dispatch,
+                 "where the controller runs: listener (middleware thread, lowest latency, default) | thread")
+      ->check(CLI::IsMember({"listener", "thread"}));
+  if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;
+  const auto fault = agent_node::parse_fault(fault_text);
+  if (!fault) {
+    std::fprintf(stderr, "kairos-agent: --fault '%s' not understood: use none, nan-at-step:K, hang-at-step:K or exit-at-step:K\n",
+                 fault_text.c_str());
+    return node::kExitUsage;
+  }
+  o.fault = *fault;
+  o.id = id;
+  o.dispatch = dispatch == "thread" ? agent_node::Dispatch::kThread : agent_node::Dispatch::kListener;
+  const auto& stop = node::install_stop_handlers();
+  try {
+    const scenario::Scenario s = scenario::load(scenario_path);
+    // Model-free: the controller section, dt and duration only.
+    o.controller = s.controller;
+    o.dt_s = s.dt_s;
+    o.duration_s = s.duration_s;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kairos-agent: %s\n", e.what());
+    return node::kExitUsage;
+  }
+  try {
+    o.vendor = dds::resolve_vendor(dds_flags.dds);
+  } catch (const dds::Error& e) {
+    std::fprintf(stderr, "kairos-agent: %s\n", e.what());
+    return node::kExitUsage;
+  }
+  o.domain = dds_flags.domain;
+  try {
+    agent_node::AgentNode n(o, stop);
+    return n.run();
+  } catch (const dds::Error& e) {
+    std::fprintf(stderr, "kairos-agent: vehicle %u: middleware error: %s\n", id, e.what());
+    return node::kExitMiddleware;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kairos-agent: vehicle %u: error: %s\n", id, e.what());
+    return node::kExitMiddleware;
+  }
+}

@@ -1,0 +1,418 @@
+// Cyclone DDS backend over the C API and the idlc-generated C types.
+//
+// Default configuration (only when the user did not set CYCLONEDDS_URI): each
+// domain is created explicitly with dds_create_domain() and an inline XML that
+//  - raises MaxAutoParticipantIndex (default 9) so that >= 64 participants fit on
+//    one host even when Cyclone falls back to unicast discovery (no multicast-capable
+//    interface, e.g. only `lo`),
+//  - shortens the SPDP interval to 1 s so a participant that starts later (in
+//    particular a Fast DDS one that Cyclone only learns about via unicast) is
+//    discovered within about a second,
+//  - leaves the interface choice to Cyclone (default interface, multicast allowed),
+//    so the same defaults work across machines and network namespaces,
+//  - never enables iceoryx shared memory (it blocks/aborts without iox-roudi).
+// With CYCLONEDDS_URI set, Cyclone reads the user's configuration unchanged.
+#include <dds/dds.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "kairos.h"  // idlc output (this backend's binary dir only)
+#include "kairos/dds/backend.hpp"
+
+namespace kairos::dds::cyclone {
+namespace {
+
+std::string rc_str(dds_return_t rc) { return dds_strretcode(rc); }
+
+[[noreturn]] void fail(const std::string& what, dds_return_t rc) {
+  throw Error("cyclone: " + what + ": " + rc_str(rc));
+}
+
+dds_duration_t to_dds(std::chrono::nanoseconds d) {
+  return d.count() <= 0 ? 0 : static_cast<dds_duration_t>(d.count());
+}
+
+// ---- conversions plain <-> generated -------------------------------------
+template <std::size_t N> void cp(double (&dst)[N], const std::array<double, N>& src) {
+  for (std::size_t i = 0; i < N; ++i) dst[i] = src[i];
+}
+template <std::size_t N> void cp(std::array<double, N>& dst, const double (&src)[N]) {
+  for (std::size_t i = 0; i < N; ++i) dst[i] = src[i];
+}
+
+void to_c(const msg::VehicleState& s, kairos_msg_VehicleState& c) {
+  c.id = s.id; c.step = s.step; c.t_s = s.t_s;
+  cp(c.p_w, s.p_w); cp(c.v_w, s.v_w); cp(c.q_wb, s.q_wb); cp(c.omega_b, s.omega_b);
+  c.stamp_ns = s.stamp_ns;
+}
+void from_c(const kairos_msg_VehicleState& c, msg::VehicleState& s) {
+  s.id = c.id; s.step = c.step; s.t_s = c.t_s;
+  cp(s.p_w, c.p_w); cp(s.v_w, c.v_w); cp(s.q_wb, c.q_wb); cp(s.omega_b, c.omega_b);
+  s.stamp_ns = c.stamp_ns;
+}
+void to_c(const msg::Command& s, kairos_msg_Command& c) {
+  c.id = s.id; c.step = s.step; c.thrust_n = s.thrust_n; cp(c.torque_b, s.torque_b);
+  c.state_stamp_ns = s.state_stamp_ns; c.stamp_ns = s.stamp_ns;
+}
+void from_c(const kairos_msg_Command& c, msg::Command& s) {
+  s.id = c.id; s.step = c.step; s.thrust_n = c.thrust_n; cp(s.torque_b, c.torque_b);
+  s.state_stamp_ns = c.state_stamp_ns; s.stamp_ns = c.stamp_ns;
+}
+void to_c(const msg::Phase& s, kairos_msg_PlanPhase& c) {
+  c.t_start_s = s.t_start_s; c.t_tbg_end_s = s.t_tbg_end_s;
+  cp(c.center_w, s.center_w); cp(c.axis_a_w, s.axis_a_w); cp(c.axis_b_w, s.axis_b_w);
+  c.radius_m = s.radius_m; c.radius_rate_mps = s.radius_rate_mps; c.rate_radps = s.rate_radps;
+  c.phase0_rad = s.phase0_rad; c.climb_mps = s.climb_mps; c.t_ref_s = s.t_ref_s; c.turns = s.turns;
+  c.ramp_s = s.ramp_s;
+}
+void from_c(const kairos_msg_PlanPhase& c, msg::Phase& s) {
+  s.t_start_s = c.t_start_s; s.t_tbg_end_s = c.t_tbg_end_s;
+  cp(s.center_w, c.center_w); cp(s.axis_a_w, c.axis_a_w); cp(s.axis_b_w, c.axis_b_w);
+  s.radius_m = c.radius_m; s.radius_rate_mps = c.radius_rate_mps; s.rate_radps = c.rate_radps;
+  s.phase0_rad = c.phase0_rad; s.climb_mps = c.climb_mps; s.t_ref_s = c.t_ref_s; s.turns = c.turns;
+  s.ramp_s = c.ramp_s;
+}
+void to_c(const msg::Plan& s, kairos_msg_Plan& c) {
+  c.vehicle_id = s.vehicle_id; c.plan_id = s.plan_id; c.n_vehicles = s.n_vehicles;
+  cp(c.target_w, s.target_w); c.t_b_s = s.t_b_s; cp(c.contact_w, s.contact_w);
+  c.yaw_ref_rad = s.yaw_ref_rad; c.n_phases = s.n_phases;
+  for (std::size_t i = 0; i < msg::Plan::kMaxPhases; ++i) to_c(s.phases[i], c.phases[i]);
+}
+void from_c(const kairos_msg_Plan& c, msg::Plan& s) {
+  s.vehicle_id = c.vehicle_id; s.plan_id = c.plan_id; s.n_vehicles = c.n_vehicles;
+  cp(s.target_w, c.target_w); s.t_b_s = c.t_b_s; cp(s.contact_w, c.contact_w);
+  s.yaw_ref_rad = c.yaw_ref_rad; s.n_phases = c.n_phases;
+  for (std::size_t i = 0; i < msg::Plan::kMaxPhases; ++i) from_c(c.phases[i], s.phases[i]);
+}
+void to_c(const msg::SwarmVehicle& s, kairos_msg_SwarmVehicle& c) {
+  c.id = s.id; c.alive = s.alive;
+  cp(c.p_w, s.p_w); cp(c.v_w, s.v_w); cp(c.q_wb, s.q_wb); cp(c.omega_b, s.omega_b);
+}
+void from_c(const kairos_msg_SwarmVehicle& c, msg::SwarmVehicle& s) {
+  s.id = c.id; s.alive = c.alive;
+  cp(s.p_w, c.p_w); cp(s.v_w, c.v_w); cp(s.q_wb, c.q_wb); cp(s.omega_b, c.omega_b);
+}
+void to_c(const msg::SwarmState& s, kairos_msg_SwarmState& c) {
+  c.chunk = s.chunk; c.step = s.step; c.t_s = s.t_s; c.n_total = s.n_total; c.count = s.count;
+  for (std::size_t i = 0; i < msg::SwarmState::kChunk; ++i) to_c(s.vehicles[i], c.vehicles[i]);
+}
+void from_c(const kairos_msg_SwarmState& c, msg::SwarmState& s) {
+  s.chunk = c.chunk; s.step = c.step; s.t_s = c.t_s; s.n_total = c.n_total; s.count = c.count;
+  for (std::size_t i = 0; i < msg::SwarmState::kChunk; ++i) from_c(c.vehicles[i], s.vehicles[i]);
+}
+void to_c(const msg::AgentStatus& s, kairos_msg_AgentStatus& c) {
+  c.id = s.id; c.phase = s.phase; c.step = s.step; c.health_flags = s.health_flags;
+  std::memcpy(c.note, s.note.data(), sizeof c.note);
+}
+void from_c(const kairos_msg_AgentStatus& c, msg::AgentStatus& s) {
+  s.id = c.id; s.phase = c.phase; s.step = c.step; s.health_flags = c.health_flags;
+  std::memcpy(s.note.data(), c.note, sizeof c.note);
+}
+
+// Per-TopicType vtable: descriptor + untyped conversion.
+struct TypeOps {
+  const dds_topic_descriptor_t* desc;
+  std::size_t c_size;
+  void (*to)(const void* plain, void* c);
+  void (*from)(const void* c, void* plain);
+};
+
+template <class P, class C> TypeOps ops_for(const dds_topic_descriptor_t* d) {
+  return TypeOps{d, sizeof(C),
+                 [](const void* p, void* c) { to_c(*static_cast<const P*>(p), *static_cast<C*>(c)); },
+                 [](const void* c, void* p) { from_c(*static_cast<const C*>(c), *static_cast<P*>(p)); }};
+}
+
+const TypeOps& ops(TopicType t) {
+  static const TypeOps vs = ops_for<msg::VehicleState, kairos_msg_VehicleState>(&kairos_msg_VehicleState_desc);
+  static const TypeOps cm = ops_for<msg::Command, kairos_msg_Command>(&kairos_msg_Command_desc);
+  static const TypeOps pl = ops_for<msg::Plan, kairos_msg_Plan>(&kairos_msg_Plan_desc);
+  static const TypeOps sw = ops_for<msg::SwarmState, kairos_msg_SwarmState>(&kairos_msg_SwarmState_desc);
+  static const TypeOps st = ops_for<msg::AgentStatus, kairos_msg_AgentStatus>(&kairos_msg_AgentStatus_desc);
+  switch (t) {
+    case TopicType::VehicleState: return vs;
+    case TopicType::Command: return cm;
+    case TopicType::Plan: return pl;
+    case TopicType::SwarmState: return sw;
+    case TopicType::AgentStatus: return st;
+  }
+  return vs;
+}
+
+// The largest generated struct, so one stack buffer fits every type.
+union AnySample {
+  kairos_msg_VehicleState a;
+  kairos_msg_Command b;
+  kairos_msg_Plan c;
+  kairos_msg_SwarmState d;
+  kairos_msg_AgentStatus e;
+};
+
+// ---- QoS ------------------------------------------------------------------
+struct Qos {
+  dds_qos_t* q;
+  explicit Qos(QosProfile p) : q(dds_create_qos()) {
+    const QosSpec s = qos_spec(p);
+    dds_qset_reliability(q, s.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+                         static_cast<dds_duration_t>(s.max_blocking_ns));
+    dds_qset_durability(q, s.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+    if (s.keep_all) {
+      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+    } else {
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, s.depth);
+    }
+    if (s.transient_local && !s.keep_all)
+      dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, s.depth, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+    dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC,
+                        s.liveliness_lease_ns > 0 ? static_cast<dds_duration_t>(s.liveliness_lease_ns) : DDS_INFINITY);
+  }
+  ~Qos() { dds_delete_qos(q); }
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+};
+
+// ---- domains ------------------------------------------------------------
+// One explicitly created domain per domain id and process (when no
+// CYCLONEDDS_URI), shared by the participants of that id; deleted with the last.
+struct Domain {
+  dds_entity_t handle = 0;
+  ~Domain() {
+    if (handle > 0) dds_delete(handle);
+  }
+};
+
+std::string default_config(int domain_id) {
+  // Ports: 7400 + 250*domain + 10 + 2*index (+1 for user traffic) must stay
+  // <= 65535 and inside the domain's 250-port block.
+  const int by_port = (65535 - 7400 - 250 * domain_id - 11) / 2;
+  const int max_index = by_port < 119 ? by_port : 119;
+  return "<CycloneDDS><Domain Id=\"any\">"
+         "<General><Interfaces><NetworkInterface autodetermine=\"true\"/></Interfaces>"
+         "<AllowMulticast>default</AllowMulticast></General>"
+         "<Discovery><MaxAutoParticipantIndex>" + std::to_string(max_index) +
+         "</MaxAutoParticipantIndex><SPDPInterval>1s</SPDPInterval></Discovery>"
+         "</Domain></CycloneDDS>";
+}
+
+std::shared_ptr<Domain> acquire_domain(int domain_id) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri != nullptr && *uri != '\0') return nullptr;  // the user's configuration rules
+  static std::mutex mu;
+  static std::map<int, std::weak_ptr<Domain>> domains;
+  std::lock_guard<std::mutex> lock(mu);
+  if (auto d = domains[domain_id].lock()) return d;
+  auto d = std::make_shared<Domain>();
+  const std::string cfg = default_config(domain_id);
+  d->handle = dds_create_domain(static_cast<dds_domainid_t>(domain_id), cfg.c_str());
+  if (d->handle < 0) {
+    const dds_return_t rc = d->handle;
+    d->handle = 0;
+    // Already created by someone else in this process (e.g. a plain
+    // dds_create_participant): just use it.
+    if (rc == DDS_RETCODE_PRECONDITION_NOT_MET) return nullptr;
+    fail("dds_create_domain(" + std::to_string(domain_id) + ")", rc);
+  }
+  domains[domain_id] = d;
+  return d;
+}
+
+struct Entity {
+  dds_entity_t h = 0;
+  ~Entity() {
+    if (h > 0) dds_delete(h);
+  }
+};
+
+// ---- writer -------------------------------------------------------------
+class CycloneWriter final : public backend::WriterImpl {
+ public:
+  CycloneWriter(dds_entity_t pp, TopicType t, const std::string& topic, QosProfile p) : ops_(ops(t)) {
+    topic_.h = dds_create_topic(pp, ops_.desc, topic.c_str(), nullptr, nullptr);
+    if (topic_.h < 0) fail("dds_create_topic '" + topic + "' (" + type_name(t) + ")", topic_.h);
+    Qos q(p);
+    wr_.h = dds_create_writer(pp, topic_.h, q.q, nullptr);
+    if (wr_.h < 0) fail("dds_create_writer on topic '" + topic + "'", wr_.h);
+    topic_name_ = topic;
+  }
+  ~CycloneWriter() override {
+    if (wr_.h > 0) dds_delete(wr_.h);
+    wr_.h = 0;
+  }
+  void write(const void* sample) override {
+    AnySample c;
+    ops_.to(sample, &c);
+    const dds_return_t rc = dds_write(wr_.h, &c);
+    if (rc != DDS_RETCODE_OK) fail("dds_write on topic '" + topic_name_ + "'", rc);
+  }
+  int matched_count() const override {
+    dds_publication_matched_status_t st{};
+    if (dds_get_publication_matched_status(wr_.h, &st) != DDS_RETCODE_OK) return 0;
+    return static_cast<int>(st.current_count);
+  }
+  bool wait_for_acks(std::chrono::nanoseconds timeout) override {
+    return dds_wait_for_acks(wr_.h, to_dds(timeout)) == DDS_RETCODE_OK;
+  }
+
+ private:
+  const TypeOps& ops_;
+  Entity topic_;  // declared first: deleted after the writer
+  Entity wr_;
+  std::string topic_name_;
+};
+
+// ---- reader -------------------------------------------------------------
+struct Callbacks {
+  std::mutex mu;
+  std::function<void()> on_data;
+  std::function<void(const LivelinessStatus&)> on_liveliness;
+};
+
+void data_available_cb(dds_entity_t, void* arg) {
+  auto* cb = static_cast<Callbacks*>(arg);
+  std::function<void()> f;
+  {
+    std::lock_guard<std::mutex> lock(cb->mu);
+    f = cb->on_data;
+  }
+  if (f) f();
+}
+
+void liveliness_cb(dds_entity_t, const dds_liveliness_changed_status_t st, void* arg) {
+  auto* cb = static_cast<Callbacks*>(arg);
+  std::function<void(const LivelinessStatus&)> f;
+  {
+    std::lock_guard<std::mutex> lock(cb->mu);
+    f = cb->on_liveliness;
+  }
+  if (f) {
+    LivelinessStatus s{static_cast<int>(st.alive_count), static_cast<int>(st.not_alive_count), st.alive_count_change,
+                       st.not_alive_count_change};
+    f(s);
+  }
+}
+
+class CycloneReader final : public backend::ReaderImpl {
+ public:
+  CycloneReader(dds_entity_t pp, TopicType t, const std::string& topic, QosProfile p)
+      : ops_(ops(t)), cbs_(std::make_unique<Callbacks>()) {
+    topic_.h = dds_create_topic(pp, ops_.desc, topic.c_str(), nullptr, nullptr);
+    if (topic_.h < 0) fail("dds_create_topic '" + topic + "' (" + type_name(t) + ")", topic_.h);
+    Qos q(p);
+    dds_listener_t* l = dds_create_listener(cbs_.get());
+    dds_lset_data_available(l, data_available_cb);
+    dds_lset_liveliness_changed(l, liveliness_cb);
+    rd_.h = dds_create_reader(pp, topic_.h, q.q, l);
+    dds_delete_listener(l);
+    if (rd_.h < 0) fail("dds_create_reader on topic '" + topic + "'", rd_.h);
+    ws_.h = dds_create_waitset(pp);
+    if (ws_.h < 0) fail("dds_create_waitset", ws_.h);
+    cond_.h = dds_create_readcondition(rd_.h, DDS_ANY_STATE);
+    if (cond_.h < 0) fail("dds_create_readcondition", cond_.h);
+    const dds_return_t rc = dds_waitset_attach(ws_.h, cond_.h, 0);
+    if (rc != DDS_RETCODE_OK) fail("dds_waitset_attach", rc);
+  }
+  ~CycloneReader() override {
+    // Waitset and condition first, then the reader (waits for running listeners), then the topic.
+    if (ws_.h > 0) dds_delete(ws_.h);
+    ws_.h = 0;
+    if (cond_.h > 0) dds_delete(cond_.h);
+    cond_.h = 0;
+    if (rd_.h > 0) dds_delete(rd_.h);
+    rd_.h = 0;
+  }
+  bool take_one(void* sample) override {
+    AnySample c;
+    void* buf = &c;
+    dds_sample_info_t info;
+    while (true) {
+      const dds_return_t n = dds_take(rd_.h, &buf, &info, 1, 1);
+      if (n < 0) fail("dds_take", n);
+      if (n == 0) return false;
+      if (info.valid_data) {
+        ops_.from(&c, sample);
+        return true;
+      }
+    }
+  }
+  bool wait_for_data(std::chrono::nanoseconds timeout) override {
+    const dds_return_t n = dds_waitset_wait(ws_.h, nullptr, 0, to_dds(timeout));
+    if (n < 0) fail("dds_waitset_wait", n);
+    return n > 0;
+  }
+  void set_on_data(std::function<void()> cb) override {
+    std::lock_guard<std::mutex> lock(cbs_->mu);
+    cbs_->on_data = std::move(cb);
+  }
+  int matched_count() const override {
+    dds_subscription_matched_status_t st{};
+    if (dds_get_subscription_matched_status(rd_.h, &st) != DDS_RETCODE_OK) return 0;
+    return static_cast<int>(st.current_count);
+  }
+  LivelinessStatus liveliness() const override {
+    dds_liveliness_changed_status_t st{};
+    if (dds_get_liveliness_changed_status(rd_.h, &st) != DDS_RETCODE_OK) return {};
+    return LivelinessStatus{static_cast<int>(st.alive_count), static_cast<int>(st.not_alive_count), 0, 0};
+  }
+  void set_on_liveliness(std::function<void(const LivelinessStatus&)> cb) override {
+    std::lock_guard<std::mutex> lock(cbs_->mu);
+    cbs_->on_liveliness = std::move(cb);
+  }
+
+ private:
+  const TypeOps& ops_;
+  std::unique_ptr<Callbacks> cbs_;  // outlives the reader entity (deleted in the dtor body)
+  Entity topic_;
+  Entity rd_;
+  Entity ws_;
+  Entity cond_;
+};
+
+// ---- participant --------------------------------------------------------
+class CycloneParticipant final : public Participant {
+ public:
+  CycloneParticipant(int domain_id, const ParticipantOptions& o) : domain_id_(domain_id) {
+    domain_ = acquire_domain(domain_id);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_entity_name(q, o.name.c_str());
+    pp_.h = dds_create_participant(static_cast<dds_domainid_t>(domain_id), q, nullptr);
+    dds_delete_qos(q);
+    if (pp_.h < 0)
+      fail("dds_create_participant(domain " + std::to_string(domain_id) + ")" +
+               (std::getenv("CYCLONEDDS_URI") ? " with CYCLONEDDS_URI" : ""),
+           pp_.h);
+  }
+  ~CycloneParticipant() override {
+    if (pp_.h > 0) dds_delete(pp_.h);
+    pp_.h = 0;
+    domain_.reset();
+  }
+  Vendor vendor() const override { return Vendor::Cyclone; }
+  int domain_id() const override { return domain_id_; }
+  std::unique_ptr<backend::WriterImpl> create_writer_impl(TopicType t, const std::string& topic,
+                                                          QosProfile q) override {
+    return std::make_unique<CycloneWriter>(pp_.h, t, topic, q);
+  }
+  std::unique_ptr<backend::ReaderImpl> create_reader_impl(TopicType t, const std::string& topic,
+                                                          QosProfile q) override {
+    return std::make_unique<CycloneReader>(pp_.h, t, topic, q);
+  }
+
+ private:
+  int domain_id_;
+  std::shared_ptr<Domain> domain_;
+  Entity pp_;
+};
+
+}  // namespace
+
+std::unique_ptr<Participant> make_participant(int domain_id, const ParticipantOptions& options) {
+  return std::make_unique<CycloneParticipant>(domain_id, options);
+}
+
+}  // namespace kairos::dds::cyclone

@@ -1,0 +1,222 @@
+// kairos vendor-neutral DDS API (in the spirit of ROS 2's rmw).
+//
+//   Vendor v = kairos::dds::resolve_vendor(cli_dds);          // --dds, else KAIROS_DDS, else cyclone
+//   auto p   = kairos::dds::make_participant(v, domain, {});
+//   auto w   = p->create_writer<msg::VehicleState>("kairos/vehicle/0/state", QosProfile::State);
+//   auto r   = p->create_reader<msg::Command>("kairos/vehicle/0/command", QosProfile::Command);
+//   w.write(state);  if (r.wait_for_data(1ms)) while (auto c = r.take_one()) ...
+//
+// Threading: Writer/Reader methods may be called from any thread; on_data and
+// on_liveliness callbacks run on a middleware thread and must be short and
+// must not destroy the reader they belong to.
+// Lifetime: destroy writers and readers before their participant.
+// Every blocking call takes a timeout; none blocks forever.
+// Errors: middleware failures throw kairos::dds::Error with a one-line message.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kairos/dds/messages.hpp"
+
+namespace kairos::dds {
+
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Vendor { Cyclone, FastDds };
+
+// "cyclone" / "fastdds".
+const char* to_string(Vendor v);
+// Accepts "cyclone", "cyclonedds", "fastdds", "fastrtps", "fast-dds" (case-insensitive).
+std::optional<Vendor> parse_vendor(std::string_view name);
+// Vendors compiled into this executable, in a fixed order (cyclone first).
+std::vector<Vendor> available_vendors();
+// cli_value if non-empty, else env KAIROS_DDS if set and non-empty, else cyclone.
+// Throws Error("unknown DDS vendor 'foo': available: cyclone, fastdds (use --dds or KAIROS_DDS)")
+// for an unknown name or a vendor that is not built.
+Vendor resolve_vendor(const std::string& cli_value);
+
+// Named QoS profiles (identical on both vendors; see qos_spec()).
+//  State   : reliable, keep-last 1, volatile.       sim -> agent, newest state only.
+//  Command : reliable, keep-last 1, volatile.       agent -> sim, newest command only.
+//  Plan    : reliable, transient-local, keep-last 1 per instance (key vehicle_id):
+//            a late-joining reader receives every vehicle's current plan.
+//  Swarm   : best effort, keep-last 1, volatile.    monitoring, loss tolerated.
+//  Status  : reliable, keep-last 1, transient-local, liveliness AUTOMATIC with a
+//            400 ms lease: a dead (even SIGKILLed) writer is reported not alive
+//            in < 1 s.
+//  Stream  : reliable, keep-all, volatile (writer blocks, bounded by a 10 s
+//            max_blocking_time, when the reader's resources are full). For lossless
+//            sequences (logs, bulk transfers, the conformance suite's 10 000 samples).
+enum class QosProfile { State, Command, Plan, Swarm, Status, Stream };
+const char* to_string(QosProfile q);
+
+// Vendor-neutral description of a profile; backends map this 1:1 onto their QoS.
+struct QosSpec {
+  bool reliable = true;
+  bool transient_local = false;
+  bool keep_all = false;          // else keep-last `depth`
+  int depth = 1;
+  std::int64_t liveliness_lease_ns = 0;  // 0: infinite lease (automatic liveliness)
+  std::int64_t max_blocking_ns = 100'000'000;  // reliable writer max blocking time
+};
+QosSpec qos_spec(QosProfile q);
+
+// The message types that can be topics.
+enum class TopicType { VehicleState, Command, Plan, SwarmState, AgentStatus };
+// Registered type name, identical on both vendors: "kairos::msg::VehicleState", ...
+const char* type_name(TopicType t);
+// Short CLI names: state, command, plan, swarm, status.
+const char* short_name(TopicType t);
+std::optional<TopicType> parse_topic_type(std::string_view short_name);
+
+template <class T> struct TopicTraits;
+template <> struct TopicTraits<msg::VehicleState> { static constexpr TopicType type = TopicType::VehicleState; };
+template <> struct TopicTraits<msg::Command> { static constexpr TopicType type = TopicType::Command; };
+template <> struct TopicTraits<msg::Plan> { static constexpr TopicType type = TopicType::Plan; };
+template <> struct TopicTraits<msg::SwarmState> { static constexpr TopicType type = TopicType::SwarmState; };
+template <> struct TopicTraits<msg::AgentStatus> { static constexpr TopicType type = TopicType::AgentStatus; };
+
+struct ParticipantOptions {
+  std::string name = "kairos";  // participant name (shown by vendor tools where supported)
+};
+
+// Liveliness of the writers matched by a reader.
+struct LivelinessStatus {
+  int alive_count = 0;             // matched writers currently alive
+  int not_alive_count = 0;         // matched writers whose liveliness was lost
+  int alive_count_change = 0;      // since the previous callback
+  int not_alive_count_change = 0;
+};
+
+namespace backend {
+
+// Untyped writer over a plain struct: `sample` points at the msg:: struct of
+// the TopicType the writer was created for.
+class WriterImpl {
+ public:
+  virtual ~WriterImpl() = default;
+  virtual void write(const void* sample) = 0;  // throws Error
+  virtual int matched_count() const = 0;       // matched readers
+  // Blocks until every matched reliable reader acknowledged all samples
+  // written so far; false on timeout.
+  virtual bool wait_for_acks(std::chrono::nanoseconds timeout) = 0;
+};
+
+class ReaderImpl {
+ public:
+  virtual ~ReaderImpl() = default;
+  // Take one valid sample into *sample (a msg:: struct). Returns false when
+  // none is left. Samples without data (dispose/unregister) are consumed silently.
+  virtual bool take_one(void* sample) = 0;
+  // True when samples may be available (spurious true allowed), false on timeout.
+  virtual bool wait_for_data(std::chrono::nanoseconds timeout) = 0;
+  // Called on a middleware thread when data arrives; empty function removes it.
+  virtual void set_on_data(std::function<void()> cb) = 0;
+  virtual int matched_count() const = 0;       // matched writers
+  virtual LivelinessStatus liveliness() const = 0;
+  virtual void set_on_liveliness(std::function<void(const LivelinessStatus&)> cb) = 0;
+};
+
+}  // namespace backend
+
+// Poll-with-timeout helper used for wait_for_matched (2 ms steps).
+bool wait_until(const std::function<bool()>& pred, std::chrono::nanoseconds timeout);
+
+template <class T>
+class Writer {
+ public:
+  Writer() = default;
+  explicit Writer(std::unique_ptr<backend::WriterImpl> impl) : impl_(std::move(impl)) {}
+  void write(const T& sample) { impl_->write(&sample); }
+  int matched_count() const { return impl_->matched_count(); }
+  bool wait_for_matched(int n, std::chrono::nanoseconds timeout) const {
+    return wait_until([&] { return impl_->matched_count() >= n; }, timeout);
+  }
+  bool wait_for_acks(std::chrono::nanoseconds timeout) { return impl_->wait_for_acks(timeout); }
+  explicit operator bool() const { return impl_ != nullptr; }
+
+ private:
+  std::unique_ptr<backend::WriterImpl> impl_;
+};
+
+template <class T>
+class Reader {
+ public:
+  Reader() = default;
+  explicit Reader(std::unique_ptr<backend::ReaderImpl> impl) : impl_(std::move(impl)) {}
+  // Appends every available sample to out; returns how many were appended.
+  std::size_t take(std::vector<T>& out) {
+    std::size_t n = 0;
+    T s;
+    while (impl_->take_one(&s)) { out.push_back(s); ++n; }
+    return n;
+  }
+  std::optional<T> take_one() {
+    T s;
+    if (impl_->take_one(&s)) return s;
+    return std::nullopt;
+  }
+  bool wait_for_data(std::chrono::nanoseconds timeout) { return impl_->wait_for_data(timeout); }
+  void on_data(std::function<void()> cb) { impl_->set_on_data(std::move(cb)); }
+  int matched_count() const { return impl_->matched_count(); }
+  bool wait_for_matched(int n, std::chrono::nanoseconds timeout) const {
+    return wait_until([&] { return impl_->matched_count() >= n; }, timeout);
+  }
+  LivelinessStatus liveliness() const { return impl_->liveliness(); }
+  int alive_writers() const { return impl_->liveliness().alive_count; }
+  void on_liveliness(std::function<void(const LivelinessStatus&)> cb) { impl_->set_on_liveliness(std::move(cb)); }
+  explicit operator bool() const { return impl_ != nullptr; }
+
+ private:
+  std::unique_ptr<backend::ReaderImpl> impl_;
+};
+
+class Participant {
+ public:
+  virtual ~Participant() = default;
+  Participant() = default;
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  virtual Vendor vendor() const = 0;
+  virtual int domain_id() const = 0;
+
+  template <class T>
+  Writer<T> create_writer(const std::string& topic, QosProfile qos) {
+    return Writer<T>(create_writer_impl(TopicTraits<T>::type, topic, qos));
+  }
+  template <class T>
+  Reader<T> create_reader(const std::string& topic, QosProfile qos) {
+    return Reader<T>(create_reader_impl(TopicTraits<T>::type, topic, qos));
+  }
+
+  // Backend interface (throw Error on failure, never return null).
+  virtual std::unique_ptr<backend::WriterImpl> create_writer_impl(TopicType type, const std::string& topic,
+                                                                  QosProfile qos) = 0;
+  virtual std::unique_ptr<backend::ReaderImpl> create_reader_impl(TopicType type, const std::string& topic,
+                                                                  QosProfile qos) = 0;
+};
+
+constexpr int kMaxDomainId = 232;
+// Throws Error("invalid DDS domain id N: must be 0..232") when out of range.
+void validate_domain_id(int domain_id);
+
+// Creates a participant of the given vendor. Throws Error when the vendor is
+// not built, the domain id is invalid or the middleware fails.
+std::unique_ptr<Participant> make_participant(Vendor vendor, int domain_id, const ParticipantOptions& options = {});
+
+// CLOCK_MONOTONIC now [ns] (the clock of the *_stamp_ns fields).
+std::int64_t monotonic_ns();
+
+}  // namespace kairos::dds

@@ -1,0 +1,244 @@
+#include "distributed.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "exit_codes.hpp"
+#include "supervisor.hpp"
+
+namespace kairos::launch {
+
+namespace {
+
+std::string self_dir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = '\0';
+  std::string p(buf);
+  return p.substr(0, p.find_last_of('/'));
+}
+
+std::string last_line(const std::string& path) {
+  std::ifstream f(path);
+  std::string line, last;
+  while (std::getline(f, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+int fresh_domain() {
+  // Domain ids 0-232 are valid on both vendors; 0 is everyone's default, so
+  // a run picks one of 1..232 from its pid and the clock.
+  std::mt19937 rng(static_cast<unsigned>(getpid()) ^
+                   static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  return 1 + static_cast<int>(rng() % 232);
+}
+
+}  // namespace
+
+std::string parse_only(const std::string& spec, std::size_t n, DistributedOptions& d) {
+  d.only_set = true;
+  d.only_sim = d.only_planner = false;
+  d.only_agents.clear();
+  std::stringstream ss(spec);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    if (part == "sim") {
+      d.only_sim = true;
+    } else if (part == "planner") {
+      d.only_planner = true;
+    } else if (part == "agents") {
+      for (std::size_t i = 0; i < n; ++i) d.only_agents.insert(i);
+    } else if (part.rfind("agents=", 0) == 0) {
+      const std::string r = part.substr(7);
+      std::size_t lo = 0, hi = 0;
+      char dash = 0;
+      std::stringstream rs(r);
+      if (!(rs >> lo)) return "--only: '" + part + "' is not agents=A or agents=A-B";
+      hi = lo;
+      if (rs >> dash) {
+        if (dash != '-' || !(rs >> hi)) return "--only: '" + part + "' is not agents=A or agents=A-B";
+      }
+      if (hi < lo || hi >= n)
+        return "--only: agents " + r + " out of range: the run has " + std::to_string(n) + " agents (ids 0-" +
+               std::to_string(n - 1) + ")";
+      for (std::size_t i = lo; i <= hi; ++i) d.only_agents.insert(i);
+    } else {
+      return "--only: unknown part '" + part + "' (use sim, planner, agents, agents=A-B)";
+    }
+  }
+  return "";
+}
+
+void print_summary(const std::string& dir) {
+  std::ifstream f(dir + "/metrics.json");
+  const nlohmann::json m = nlohmann::json::parse(f, nullptr, false);
+  if (m.is_discarded() || !m.is_object()) {
+    std::printf("kairos: no metrics.json in %s\n", dir.c_str());
+    return;
+  }
+  const bool ok = m.value("success", false);
+  const std::string mode = m.value("mode", std::string("?"));
+  const std::string how = mode == "inprocess" ? "in process" : mode + " over " + m.value("dds", std::string("?"));
+  std::printf("kairos: %s, %d vehicle(s), %s: %s\n", m.value("scenario", "?").c_str(), m.value("agents", 0), how.c_str(),
+              ok ? "success" : ("FAILED: " + m.value("failure", std::string("?"))).c_str());
+  int shown = 0;
+  for (const auto& v : m["vehicles"]) {
+    if (++shown > 8) {
+      std::printf("  ... (%zu vehicles in metrics.json)\n", m["vehicles"].size());
+      break;
+    }
+    const double e = v["arrival_error_m"].is_number() ? v["arrival_error_m"].get<double>() * 1e3 : -1.0;
+    std::printf("  vehicle %d: e(t_b) = %.3f mm, RMS after t_b = %.3f mm, flips = %d", v.value("id", 0), e,
+                v.value("rms_error_after_tb_m", 0.0) * 1e3, v.value("full_flips", 0));
+    if (v.value("late_commands", 0) || v.value("missing_commands", 0))
+      std::printf(", late %d, missing %d", v.value("late_commands", 0), v.value("missing_commands", 0));
+    if (v.value("lost", false)) std::printf(", LOST at %.3f s: %s", v.value("lost_at_s", 0.0), v.value("lost_reason", std::string()).c_str());
+    std::printf("\n");
+  }
+  if (m.value("agents", 0) > 1 && m["min_separation_m"].is_number())
+    std::printf("  min separation = %.3f m (safety distance %.3f m)\n", m["min_separation_m"].get<double>(),
+                m.value("safety_distance_m", 0.0));
+  const double wall = m.value("wall_s", 0.0);
+  std::printf("  %.1f s simulated in %.2f s (%.1fx real time); run directory: %s\n", m.value("sim_s", 0.0), wall,
+              wall > 0 ? m.value("sim_s", 0.0) / wall : 0.0, dir.c_str());
+}
+
+int run_distributed(const scenario::Scenario& s, const RunOptions& o, const DistributedOptions& d,
+                    const std::atomic<bool>& stop) {
+  const RunSetup rs = resolve(s, o);
+  const int domain = d.domain >= 0 ? d.domain : fresh_domain();
+  const std::string bin = self_dir();
+  const std::string logs = o.out_dir + "/logs";
+  if (std::system(("mkdir -p '" + logs + "'").c_str()) != 0) {
+    std::fprintf(stderr, "kairos: cannot create %s\n", logs.c_str());
+    return kExitUsage;
+  }
+  auto vendor = [&](const std::string& specific) { return !specific.empty() ? specific : d.dds; };
+  auto common = [&](const std::string& v) {
+    std::vector<std::string> a{"--scenario", d.scenario_path, "--domain", std::to_string(domain)};
+    if (!v.empty()) a.insert(a.end(), {"--dds", v});
+    return a;
+  };
+  Supervisor sup;
+  std::size_t sim = SIZE_MAX, planner = SIZE_MAX;
+  std::vector<std::size_t> agents;
+  try {
+    if (!d.only_set || d.only_sim) {
+      std::vector<std::string> a{bin + "/kairos-sim"};
+      const auto c = common(vendor(d.dds_sim));
+      a.insert(a.end(), c.begin(), c.end());
+      a.insert(a.end(), {"--agents", std::to_string(rs.agents), "--seed", std::to_string(rs.seed), "--mode", d.mode,
+                         "--rate", std::to_string(d.rate), "--out", o.out_dir});
+      if (o.log_hz > 0) a.insert(a.end(), {"--log-hz", std::to_string(o.log_hz)});
+      sim = sup.spawn("sim", a, logs + "/sim.log");
+    }
+    if (!d.only_set || d.only_planner) {
+      std::vector<std::string> a{bin + "/kairos-planner"};
+      const auto c = common(vendor(d.dds_planner));
+      a.insert(a.end(), c.begin(), c.end());
+      a.insert(a.end(), {"--agents", std::to_string(rs.agents), "--out", o.out_dir});
+      planner = sup.spawn("planner", a, logs + "/planner.log");
+    }
+    for (std::size_t i = 0; i < rs.agents; ++i) {
+      if (d.only_set && !d.only_agents.count(i)) continue;
+      std::vector<std::string> a{bin + "/kairos-agent", "--id", std::to_string(i)};
+      const auto c = common(vendor(d.dds_agents));
+      a.insert(a.end(), c.begin(), c.end());
+      if (d.faults.count(i)) a.insert(a.end(), {"--fault", d.faults.at(i)});
+      agents.push_back(sup.spawn("agent-" + std::to_string(i), a, logs + "/agent-" + std::to_string(i) + ".log"));
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kairos: %s\n", e.what());
+    return kExitMiddleware;
+  }
+  if (o.progress || d.only_set)
+    std::fprintf(stderr, "kairos: domain %d, %zu process(es) started; logs in %s\n", domain, sup.children().size(),
+                 logs.c_str());
+
+  // Bounded supervision: a lockstep run slower than 1/20 real time, or a
+  // real-time run 3x late, is a hung run.
+  const double budget = d.timeout_s > 0 ? d.timeout_s
+                                        : 120.0 + (d.mode == "realtime" ? 3.0 * s.duration_s / d.rate : 20.0 * s.duration_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(budget);
+  int code = kExitOk;
+  std::string fatal;
+  for (;;) {
+    sup.poll();
+    if (stop.load()) {
+      sup.stop_all(std::chrono::milliseconds(1500));
+      std::fprintf(stderr, "kairos: interrupted; every process stopped, data so far kept in %s\n", o.out_dir.c_str());
+      if (sim != SIZE_MAX) render_plot(o.out_dir);
+      return kExitInterrupted;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      fatal = "run exceeded its " + std::to_string(static_cast<int>(budget)) + " s budget (raise --timeout-s); stopped";
+      code = kExitMiddleware;
+      break;
+    }
+    if (sim != SIZE_MAX) {
+      if (!sup.children()[sim].running) break;
+      if (planner != SIZE_MAX && !sup.children()[planner].running && sup.children()[planner].exit_code >= 2) {
+        fatal = "planner failed (exit " + std::to_string(sup.children()[planner].exit_code) +
+                "): " + last_line(sup.children()[planner].log_path);
+        code = kExitMiddleware;
+        break;
+      }
+    } else if (!sup.any_running()) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (fatal.empty() && sim != SIZE_MAX) {
+    const Child& c = sup.children()[sim];
+    if (c.exit_code == kExitOk || c.exit_code == kExitCriteria) {
+      code = c.exit_code;
+    } else {
+      code = c.exit_code == kExitUsage ? kExitUsage : kExitMiddleware;
+      fatal = "kairos-sim failed (exit " + std::to_string(c.exit_code) + "): " + last_line(c.log_path);
+    }
+    // Let the planner report and the agents finish their last step.
+    if (planner != SIZE_MAX) sup.wait(planner, std::chrono::milliseconds(5000));
+    for (std::size_t a : agents) sup.wait(a, std::chrono::milliseconds(2000));
+  }
+  sup.stop_all(std::chrono::milliseconds(1000));
+  if (sim == SIZE_MAX) {
+    for (const Child& c : sup.children())
+      if (c.exit_code != 0) code = std::max(code, c.exit_code == 1 ? 1 : 2);
+    for (const Child& c : sup.children())
+      std::printf("kairos: %s exited %d (log %s)\n", c.name.c_str(), c.exit_code, c.log_path.c_str());
+    return code;
+  }
+
+  // Add the launcher's view to metrics.json: every process, its exit and log.
+  const std::string mpath = o.out_dir + "/metrics.json";
+  std::ifstream in(mpath);
+  nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
+  in.close();
+  if (m.is_object()) {
+    nlohmann::json procs = nlohmann::json::array();
+    for (const Child& c : sup.children())
+      procs.push_back({{"name", c.name}, {"exit_code", c.exit_code}, {"log", c.log_path}});
+    m["processes"] = procs;
+    m["domain"] = domain;
+    if (!fatal.empty()) m["launcher_error"] = fatal;
+    std::ofstream out(mpath + ".tmp");
+    out << m.dump(2) << '\n';
+    out.close();
+    std::rename((mpath + ".tmp").c_str(), mpath.c_str());
+  }
+  if (!fatal.empty()) std::fprintf(stderr, "kairos: %s\n", fatal.c_str());
+  if (o.plot && m.is_object()) render_plot(o.out_dir);
+  print_summary(o.out_dir);
+  return code;
+}
+
+}  // namespace kairos::launch

@@ -1,0 +1,38 @@
+// The distributed run: kairos-sim, kairos-planner and N kairos-agent
+// processes over DDS on one domain, supervised by the launcher.
+#pragma once
+
+#include <atomic>
+#include <map>
+#include <set>
+#include <string>
+
+#include "inprocess.hpp"
+
+namespace kairos::launch {
+
+struct DistributedOptions {
+  std::string scenario_path;     ///< passed to every child (absolute)
+  std::string mode = "lockstep";  ///< lockstep | realtime
+  double rate = 1.0;             ///< realtime: sim seconds per wall second
+  std::string dds;               ///< vendor for every process ("" = KAIROS_DDS or cyclone)
+  std::string dds_sim, dds_planner, dds_agents;  ///< per-process overrides (mixed runs)
+  int domain = -1;               ///< -1: a fresh one
+  bool only_set = false;         ///< --only given: start just this host's share
+  bool only_sim = true, only_planner = true;
+  std::set<std::size_t> only_agents;  ///< with only_set
+  std::map<std::size_t, std::string> faults;  ///< agent id -> --fault spec (test hook)
+  double timeout_s = 0.0;        ///< 0: derived from the scenario
+};
+
+/// Parses "--only sim,planner,agents=0-3,agents=5" into the options; returns
+/// an error message ("" when fine).
+std::string parse_only(const std::string& spec, std::size_t n_agents, DistributedOptions& d);
+
+int run_distributed(const scenario::Scenario& s, const RunOptions& o, const DistributedOptions& d,
+                    const std::atomic<bool>& stop);
+
+/// One summary of a run directory's metrics.json on stdout (both modes).
+void print_summary(const std::string& dir);
+
+}  // namespace kairos::launch

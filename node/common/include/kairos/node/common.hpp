@@ -1,0 +1,50 @@
+// Shared by the main() of kairos-sim, kairos-agent and kairos-planner:
+// --dds/--domain flags, SIGINT/SIGTERM handling, exit codes, run directories.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "exit_codes.hpp"  // launch/src/exit_codes.hpp: kExitOk, kExitCriteria, ...
+
+namespace kairos::node {
+
+using launch::kExitCriteria;
+using launch::kExitInterrupted;
+using launch::kExitMiddleware;
+using launch::kExitOk;
+using launch::kExitUsage;
+
+/// --dds and --domain, as every kairos executable spells them.
+struct DdsFlags {
+  std::string dds;  ///< empty: KAIROS_DDS, else cyclone
+  int domain = 0;
+};
+void add_dds_flags(CLI::App& app, DdsFlags& f);
+
+/// Installs SIGINT/SIGTERM handlers that set the returned flag (and SIGPIPE ignore).
+const std::atomic<bool>& install_stop_handlers();
+/// The signal that set the stop flag (0 if none).
+int stop_signal();
+
+/// mkdir -p; false (errno set) on failure.
+bool make_dirs(const std::string& path);
+
+/// Parses argv with CLI11; returns -1 to go on, else the exit code to return
+/// (0 for --help, kExitUsage with a one-line message for a bad command line).
+int parse_cli(CLI::App& app, int argc, char** argv);
+
+/// Seconds since the process started (CLOCK_MONOTONIC relative to the first call in main).
+double uptime_s();
+void mark_process_start();
+
+/// Last step index of a run (duration / dt), as the in-process runner computes it.
+std::uint64_t last_step(double duration_s, double dt_s);
+/// CSV decimation, the same rule as launch::resolve() (duplicated: resolve()
+/// lives in the launcher executable, which links the controller).
+std::uint64_t log_every(double scenario_log_hz, double cli_log_hz, std::size_t agents, double dt_s);
+
+}  // namespace kairos::node

@@ -1,0 +1,79 @@
+#include "kairos/node/common.hpp"
+
+#include <signal.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+
+namespace kairos::node {
+
+namespace {
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+extern "C" void on_stop_signal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
+std::chrono::steady_clock::time_point g_start = std::chrono::steady_clock::now();
+}  // namespace
+
+void add_dds_flags(CLI::App& app, DdsFlags& f) {
+  app.add_option("--dds", f.dds, "DDS vendor: cyclone|fastdds (default: env KAIROS_DDS, else cyclone)");
+  app.add_option("--domain", f.domain, "DDS domain id 0..232 (default 0)")->check(CLI::Range(0, 232));
+}
+
+const std::atomic<bool>& install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+  return g_stop;
+}
+
+int stop_signal() { return g_signal.load(); }
+
+bool make_dirs(const std::string& path) {
+  std::string cur;
+  for (std::size_t i = 0; i <= path.size(); ++i) {
+    if (i == path.size() || path[i] == '/') {
+      if (!cur.empty() && mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST) return false;
+    }
+    if (i < path.size()) cur += path[i];
+  }
+  return true;
+}
+
+int parse_cli(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "%s: %s (see --help)\n", app.get_name().c_str(), e.what());
+    return kExitUsage;
+  }
+  return -1;
+}
+
+void mark_process_start() { g_start = std::chrono::steady_clock::now(); }
+double uptime_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - g_start).count(); }
+
+std::uint64_t last_step(double duration_s, double dt_s) {
+  return static_cast<std::uint64_t>(std::llround(duration_s / dt_s));
+}
+
+std::uint64_t log_every(double scenario_log_hz, double cli_log_hz, std::size_t agents, double dt_s) {
+  double hz = cli_log_hz > 0 ? cli_log_hz : scenario_log_hz;
+  if (cli_log_hz <= 0 && agents > 16) hz = std::min(hz, 100.0);
+  if (cli_log_hz <= 0 && agents > 100) hz = std::min(hz, 10.0);
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / (hz * dt_s))));
+}
+
+}  // namespace kairos::node

@@ -1,0 +1,40 @@
+# DDS conformance suite: one binary, registered once per built vendor.
+# Domains: KAIROS_DDS_TEST_DOMAIN_BASE + 0..15 (cyclone 10.., fastdds 30..).
+if(NOT TARGET kairos_dds)
+  return()
+endif()
+
+add_executable(kairos-dds-conformance test_conformance.cpp)
+target_link_libraries(kairos-dds-conformance PRIVATE kairos_dds GTest::gtest_main)
+target_compile_definitions(kairos-dds-conformance PRIVATE
+  KAIROS_DDS_PROBE_PATH="$<TARGET_FILE:kairos-dds-probe>")
+add_dependencies(kairos-dds-conformance kairos-dds-probe)
+kairos_warnings(kairos-dds-conformance)
+
+# The 64-process discovery test is CPU-bound (discovery traffic grows as N^2)
+# and is registered on its own, RUN_SERIAL, so parallel tests cannot starve it.
+function(kairos_dds_conformance vendor base)
+  add_test(NAME dds.conformance.${vendor} COMMAND kairos-dds-conformance --gtest_filter=-*SixtyFour*)
+  set_tests_properties(dds.conformance.${vendor} PROPERTIES
+    LABELS dds TIMEOUT 240
+    ENVIRONMENT "KAIROS_DDS=${vendor};KAIROS_DDS_TEST_DOMAIN_BASE=${base}")
+  add_test(NAME dds.conformance.${vendor}.discovery64 COMMAND kairos-dds-conformance --gtest_filter=*SixtyFour*)
+  set_tests_properties(dds.conformance.${vendor}.discovery64 PROPERTIES
+    LABELS dds TIMEOUT 150 RUN_SERIAL TRUE
+    ENVIRONMENT "KAIROS_DDS=${vendor};KAIROS_DDS_TEST_DOMAIN_BASE=${base}")
+endfunction()
+
+if(TARGET kairos_dds_cyclone)
+  kairos_dds_conformance(cyclone 10)
+endif()
+if(TARGET kairos_dds_fastdds)
+  kairos_dds_conformance(fastdds 30)
+endif()
+
+# The interop suite (another engineer) plugs in here.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/interop.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/interop.cmake)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/interop/CMakeLists.txt)
+  add_subdirectory(interop)
+endif()
