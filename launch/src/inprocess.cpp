@@ -22,12 +22,8 @@ RunSetup resolve(const scenario::Scenario& s, const RunOptions& o) {
   RunSetup r{};
   r.agents = o.agents ? o.agents : s.default_agents;
   r.seed = o.has_seed ? o.seed : s.seed;
-  r.steps = static_cast<std::uint64_t>(std::llround(s.duration_s / s.dt_s));
-  double hz = o.log_hz > 0 ? o.log_hz : s.log_hz;
-  // Large swarms: unless asked otherwise, keep trajectory.csv to tens of MB.
-  if (o.log_hz <= 0 && r.agents > 16) hz = std::min(hz, 100.0);
-  if (o.log_hz <= 0 && r.agents > 100) hz = std::min(hz, 10.0);
-  r.log_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / (hz * s.dt_s))));
+  r.steps = scenario::last_step(s);
+  r.log_every = scenario::log_every(s, o.log_hz, r.agents);
   return r;
 }
 

@@ -1,6 +1,7 @@
 #include "kairos/scenario/scenario.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -259,6 +260,15 @@ plan::PlanResult make_plans(const Scenario& s, const std::vector<core::VehicleSt
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(s.path + ": mission: " + e.what());
   }
+}
+
+std::uint64_t last_step(const Scenario& s) { return static_cast<std::uint64_t>(std::llround(s.duration_s / s.dt_s)); }
+
+std::uint64_t log_every(const Scenario& s, double log_hz, std::size_t agents) {
+  double hz = log_hz > 0 ? log_hz : s.log_hz;
+  if (log_hz <= 0 && agents > 16) hz = std::min(hz, 100.0);
+  if (log_hz <= 0 && agents > 100) hz = std::min(hz, 2.0);
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / (hz * s.dt_s))));
 }
 
 world::WorldConfig world_config(const Scenario& s, const std::vector<core::VehicleState>& initial, std::uint64_t seed) {

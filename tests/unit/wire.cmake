@@ -4,3 +4,4 @@ target_link_libraries(test_wire PRIVATE kairos_wire kairos_dds_api kairos_scenar
 target_compile_definitions(test_wire PRIVATE KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 kairos_warnings(test_wire)
 gtest_discover_tests(test_wire PROPERTIES LABELS unit)
+

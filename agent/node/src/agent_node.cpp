@@ -1,5 +1,7 @@
 #include "agent_node.hpp"
 
+#include <csignal>
+
 #include <unistd.h>
 
 #include <chrono>
@@ -24,6 +26,7 @@ std::optional<Fault> parse_fault(const std::string& text) {
   if (kind == "nan-at-step") f.kind = Fault::kNanAtStep;
   else if (kind == "hang-at-step") f.kind = Fault::kHangAtStep;
   else if (kind == "exit-at-step") f.kind = Fault::kExitAtStep;
+  else if (kind == "kill-at-step") f.kind = Fault::kKillAtStep;
   else return std::nullopt;
   try {
     std::size_t used = 0;
@@ -36,7 +39,7 @@ std::optional<Fault> parse_fault(const std::string& text) {
 }
 
 AgentNode::AgentNode(AgentOptions o, const std::atomic<bool>& stop) : o_(std::move(o)), stop_(stop) {
-  steps_ = node::last_step(o_.duration_s, o_.dt_s);
+  steps_ = o_.last_step;
   dds::ParticipantOptions po;
   po.name = "kairos-agent-" + std::to_string(o_.id);
   p_ = dds::make_participant(o_.vendor, o_.domain, po);
@@ -127,6 +130,12 @@ void AgentNode::handle(const msg::VehicleState& s) {
                  static_cast<unsigned long long>(s.step));
     std::fflush(stderr);
     _exit(1);
+  }
+  if (o_.fault.kind == Fault::kKillAtStep && s.step >= o_.fault.step) {
+    std::fprintf(stderr, "kairos-agent: vehicle %u: fault injection: SIGKILL at step %llu\n", o_.id,
+                 static_cast<unsigned long long>(s.step));
+    std::fflush(stderr);
+    raise(SIGKILL);  // the kernel kills us: no destructor, no clean DDS shutdown
   }
   if (o_.fault.kind == Fault::kHangAtStep && s.step >= o_.fault.step) {
     std::fprintf(stderr, "kairos-agent: vehicle %u: fault injection: hanging from step %llu (staying alive)\n", o_.id,

@@ -21,10 +21,10 @@ namespace kairos::agent_node {
 
 /// Test hook (fault injection for the system tests; never used in a real run).
 struct Fault {
-  enum Kind { kNone, kNanAtStep, kHangAtStep, kExitAtStep } kind = kNone;
+  enum Kind { kNone, kNanAtStep, kHangAtStep, kExitAtStep, kKillAtStep } kind = kNone;
   std::uint64_t step = 0;
 };
-/// Parses none | nan-at-step:K | hang-at-step:K | exit-at-step:K.
+/// Parses none | nan-at-step:K | hang-at-step:K | exit-at-step:K | kill-at-step:K.
 std::optional<Fault> parse_fault(const std::string& text);
 
 enum class Dispatch { kListener, kThread };
@@ -33,7 +33,7 @@ struct AgentOptions {
   std::uint32_t id = 0;
   control::ControllerParams controller;  ///< the scenario's controller section
   double dt_s = 1e-3;
-  double duration_s = 10.0;
+  std::uint64_t last_step = 10000;  ///< the run ends after answering this step
   dds::Vendor vendor = dds::Vendor::Cyclone;
   int domain = 0;
   double plan_timeout_s = 60.0;

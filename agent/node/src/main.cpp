@@ -1,7 +1,7 @@
 // kairos-agent: one vehicle's controller process (see agent_node.hpp).
 //
 //   kairos-agent --id I --scenario F [--dds V] [--domain D] [--plan-timeout-s 60]
-//                [--idle-timeout-s 10] [--fault none|nan-at-step:K|hang-at-step:K|exit-at-step:K]
+//                [--idle-timeout-s 10] [--fault none|nan-at-step:K|hang-at-step:K|exit-at-step:K|kill-at-step:K]
 //
 // --fault is a TEST HOOK for the system tests (fault injection), not a feature:
 //   nan-at-step:K   sends a NaN thrust at step K, then continues normally
@@ -31,14 +31,14 @@ int main(int argc, char** argv) {
   app.add_option("--idle-timeout-s", o.idle_timeout_s, "exit when no state arrives for this long (default 10)")
       ->check(CLI::PositiveNumber);
   app.add_option("--fault", fault_text,
-                 "TEST HOOK (fault injection): none|nan-at-step:K|hang-at-step:K|exit-at-step:K (default none)");
+                 "TEST HOOK (fault injection): none|nan-at-step:K|hang-at-step:K|exit-at-step:K|kill-at-step:K (default none)");
   app.add_option("--dispatch", dispatch,
                  "where the controller runs: listener (middleware thread, lowest latency, default) | thread")
       ->check(CLI::IsMember({"listener", "thread"}));
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;
   const auto fault = agent_node::parse_fault(fault_text);
   if (!fault) {
-    std::fprintf(stderr, "kairos-agent: --fault '%s' not understood: use none, nan-at-step:K, hang-at-step:K or exit-at-step:K\n",
+    std::fprintf(stderr, "kairos-agent: --fault '%s' not understood: use none, nan-at-step:K, hang-at-step:K, exit-at-step:K or kill-at-step:K\n",
                  fault_text.c_str());
     return node::kExitUsage;
   }
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     // Model-free: the controller section, dt and duration only.
     o.controller = s.controller;
     o.dt_s = s.dt_s;
-    o.duration_s = s.duration_s;
+    o.last_step = scenario::last_step(s);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos-agent: %s\n", e.what());
     return node::kExitUsage;

@@ -65,15 +65,5 @@ int parse_cli(CLI::App& app, int argc, char** argv) {
 void mark_process_start() { g_start = std::chrono::steady_clock::now(); }
 double uptime_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - g_start).count(); }
 
-std::uint64_t last_step(double duration_s, double dt_s) {
-  return static_cast<std::uint64_t>(std::llround(duration_s / dt_s));
-}
-
-std::uint64_t log_every(double scenario_log_hz, double cli_log_hz, std::size_t agents, double dt_s) {
-  double hz = cli_log_hz > 0 ? cli_log_hz : scenario_log_hz;
-  if (cli_log_hz <= 0 && agents > 16) hz = std::min(hz, 100.0);
-  if (cli_log_hz <= 0 && agents > 100) hz = std::min(hz, 10.0);
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / (hz * dt_s))));
-}
 
 }  // namespace kairos::node

@@ -41,7 +41,7 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
   const scenario::Scenario& s = o.scenario;
   const std::size_t n = o.agents;
   const std::size_t chunks = wire::swarm_chunks(n);
-  const std::uint64_t steps = node::last_step(s.duration_s, s.dt_s);
+  const std::uint64_t steps = scenario::last_step(s);
 
   dds::ParticipantOptions po;
   po.name = "kairos-planner";

@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--step-timeout-ms", o.step_timeout_ms, "a vehicle silent this long is lost (agent hung; default 2000)")
       ->check(CLI::Range(1, 3600000));
+  app.add_option("--latency-out", o.latency_out,
+                 "lockstep: write every vehicle-step's round trip (state written -> answering command received) as CSV "
+                 "step,vehicle,rtt_ns to this file at the end (kairos-bench latency)");
   app.add_option("--log-hz", o.log_hz, "trajectory.csv rows per simulated second (default: the scenario's, thinned for N > 16)")
       ->check(CLI::PositiveNumber);
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;

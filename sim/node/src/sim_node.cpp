@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -64,7 +65,7 @@ const char* phase_name(std::uint8_t p) {
 SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop) : o_(std::move(o)), stop_(stop) {
   const scenario::Scenario& s = o_.scenario;
   n_ = o_.agents;
-  steps_ = node::last_step(s.duration_s, s.dt_s);
+  steps_ = scenario::last_step(s);
   initial_ = scenario::initial_states(s, n_, o_.seed);
   world_ = std::make_unique<world::World>(scenario::world_config(s, initial_, o_.seed));
   plans_.resize(n_);
@@ -77,6 +78,7 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop) : o_(std::move(o))
   dead_.assign(n_, 0);
   age_hist_.assign(n_, std::vector<std::uint64_t>(kAgeBins, 0));
   rtt_hist_us_.assign(kRttBinsUs, 0);
+  if (!o_.latency_out.empty()) latency_.reserve(static_cast<std::size_t>(steps_ + 1) * n_);
 
   dds::ParticipantOptions po;
   po.name = "kairos-sim";
@@ -120,10 +122,14 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop) : o_(std::move(o))
     }
   });
   status_r_.on_liveliness([this](const dds::LivelinessStatus& ls) {
+    if (std::getenv("KAIROS_SIM_DEBUG"))
+      std::fprintf(stderr, "kairos-sim: [%.3f s] liveliness alive=%d not_alive=%d (changes %+d %+d)\n", node::uptime_s(),
+                   ls.alive_count, ls.not_alive_count, ls.alive_count_change, ls.not_alive_count_change);
     {
       std::lock_guard<std::mutex> l(mu_);
       alive_writers_ = ls.alive_count;
-      if (ls.not_alive_count_change > 0) death_event_ns_ = dds::monotonic_ns();
+      // Cyclone reports a dead writer as not alive; Fast DDS as one alive writer fewer.
+      if (ls.not_alive_count_change > 0 || ls.alive_count_change < 0) death_event_ns_ = dds::monotonic_ns();
     }
     cv_.notify_all();
   });
@@ -154,12 +160,15 @@ void SimNode::publish_states(std::uint64_t k, const std::vector<core::VehicleSta
 void SimNode::lose(std::size_t i, std::uint64_t k, const std::string& reason) {
   if (!live_[i]) return;
   live_[i] = 0;
+  // No longer expected among the alive Status writers: a hung agent that
+  // exits later must not make the count blame another vehicle.
+  dead_[i] = 1;
   world_->stop_motors(i);
   loss_[i].lost = true;
   loss_[i].lost_reason = reason;
   loss_[i].lost_at_s = static_cast<double>(k) * o_.scenario.dt_s;
-  std::fprintf(stderr, "kairos-sim: vehicle %zu LOST at t = %.3f s (step %llu): %s; motors stopped, the run goes on\n", i,
-               loss_[i].lost_at_s, static_cast<unsigned long long>(k), reason.c_str());
+  std::fprintf(stderr, "kairos-sim: [%.3f s] vehicle %zu LOST at t = %.3f s (step %llu): %s; motors stopped, the run goes on\n",
+               node::uptime_s(), i, loss_[i].lost_at_s, static_cast<unsigned long long>(k), reason.c_str());
 }
 
 // Liveliness says how many Status writers are alive, not which: the agents
@@ -310,20 +319,22 @@ void SimNode::run_lockstep(std::vector<core::Command>& commands, std::string& ex
         const std::int64_t wake = std::min({next_resend, t_pub + timeout_ns, now + 20'000'000});
         cv_.wait_for(l, std::chrono::nanoseconds(std::max<std::int64_t>(wake - now, 100'000)));
       }
+      if (stop_.load()) {
+        exit_reason = "interrupted";
+        return;
+      }
       for (std::size_t i = 0; i < n_; ++i) {
         if (live_[i] && slots_[i].has && slots_[i].cmd.step == k) {
           commands[i] = wire::from_msg(slots_[i].cmd);
           const std::int64_t rtt_us = (slots_[i].recv_ns - slots_[i].cmd.state_stamp_ns) / 1000;
           ++rtt_hist_us_[static_cast<std::size_t>(std::clamp<std::int64_t>(rtt_us, 0, kRttBinsUs - 1))];
+          if (!o_.latency_out.empty())
+            latency_.push_back({k, static_cast<std::uint32_t>(i), slots_[i].recv_ns - slots_[i].cmd.state_stamp_ns});
         } else {
           commands[i] = core::Command{};  // lost (motors stopped) or interrupted
           ++loss_[i].missing_commands;
         }
       }
-    }
-    if (stop_.load()) {
-      exit_reason = "interrupted";
-      return;
     }
     for (std::size_t i = 0; i < n_; ++i) truth[i] = world_->truth(i);
     check_nonfinite(k, commands);
@@ -339,8 +350,12 @@ void SimNode::run_realtime(std::vector<core::Command>& commands, std::string& ex
   const std::int64_t stale_steps = std::max<std::int64_t>(10, static_cast<std::int64_t>(std::ceil(2e7 / period_ns_f)));
   std::vector<core::VehicleState> truth(n_);
   std::vector<std::size_t> silent;
-  const std::int64_t t0 = dds::monotonic_ns();
+  std::int64_t t0 = dds::monotonic_ns();
   auto tick = [&](std::uint64_t j) { return t0 + static_cast<std::int64_t>(std::llround(period_ns_f * static_cast<double>(j))); };
+  // A sim starved of CPU does not catch up in a burst of back-to-back steps
+  // (that would age every command by the burst length): beyond this lag the
+  // wall-clock origin slips and the slip is reported (realtime_slip_s).
+  const std::int64_t max_lag_ns = std::max<std::int64_t>(5'000'000, static_cast<std::int64_t>(5.0 * period_ns_f));
   world_->measure();
   publish_states(0, world_->measured(), live_);
   std::vector<std::int64_t> last_new_ns(n_, t0);
@@ -361,6 +376,10 @@ void SimNode::run_realtime(std::vector<core::Command>& commands, std::string& ex
       }
       const std::int64_t now = dds::monotonic_ns();
       if (now - due > static_cast<std::int64_t>(period_ns_f)) ++overruns_;
+      if (now - due > max_lag_ns) {
+        slip_ns_ += now - due;
+        t0 += now - due;
+      }
       // Lost detection: liveliness (dead) first, then silence (hung).
       silent.clear();
       for (std::size_t i = 0; i < n_; ++i) {
@@ -465,7 +484,7 @@ int SimNode::run() {
   }
   record::RecorderOptions ro;
   ro.csv_path = o_.out_dir + "/trajectory.csv";
-  ro.log_every = node::log_every(s.log_hz, o_.log_hz, n_, s.dt_s);
+  ro.log_every = scenario::log_every(s, o_.log_hz, n_);
   ro.dt_s = s.dt_s;
   recorder_ = std::make_unique<record::Recorder>(vplans, ro);
   std::fprintf(stderr, "kairos-sim: %zu agent(s) ready after %.2f s; flying %s (%s, domain %d)\n", n_, time_to_start_s_,
@@ -496,6 +515,16 @@ int SimNode::run() {
   info.success = exit_reason == "completed" && record::meets(m, s.success, &why);
   info.failure = exit_reason == "completed" ? why : "interrupted before the end";
   record::write_metrics_json(metrics_path, info, m);
+  if (!o_.latency_out.empty()) {  // kairos-bench latency record (lockstep only)
+    if (FILE* f = std::fopen(o_.latency_out.c_str(), "w")) {
+      std::fprintf(f, "step,vehicle,rtt_ns\n");
+      for (const LatencyRow& r : latency_)
+        std::fprintf(f, "%llu,%u,%lld\n", static_cast<unsigned long long>(r.step), r.vehicle, static_cast<long long>(r.rtt_ns));
+      std::fclose(f);
+    } else {
+      std::fprintf(stderr, "kairos-sim: cannot write --latency-out %s\n", o_.latency_out.c_str());
+    }
+  }
 
   // Transport figures (added fields; the rest of metrics.json is the shared contract).
   {
@@ -520,6 +549,7 @@ int SimNode::run() {
         }
         j["rate"] = o_.rate;
         j["realtime_overruns"] = overruns_;
+        j["realtime_slip_s"] = static_cast<double>(slip_ns_) * 1e-9;
         j["command_age_p50_steps"] = percentile(all, 0.50);
         j["command_age_p99_steps"] = percentile(all, 0.99);
         j["command_age_max_steps"] = hist_max(all);

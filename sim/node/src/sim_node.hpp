@@ -36,6 +36,7 @@ struct SimOptions {
   double start_timeout_s = 60.0;
   int step_timeout_ms = 2000;
   double log_hz = 0.0;  ///< 0: the scenario's (thinned for large N, as in process)
+  std::string latency_out;  ///< lockstep: CSV step,vehicle,rtt_ns of every answered vehicle-step (kairos-bench)
 };
 
 class SimNode {
@@ -104,7 +105,10 @@ class SimNode {
   // Transport figures.
   std::vector<std::vector<std::uint64_t>> age_hist_;  // realtime: per vehicle, ages 0..kAgeBins-1 (last: overflow)
   std::vector<std::uint64_t> rtt_hist_us_;            // state write -> command received [us]
+  struct LatencyRow { std::uint64_t step; std::uint32_t vehicle; std::int64_t rtt_ns; };
+  std::vector<LatencyRow> latency_;                   // --latency-out (lockstep), written at the end
   std::uint64_t overruns_ = 0;                        // realtime ticks started late (> 1 period)
+  std::int64_t slip_ns_ = 0;                          // realtime: wall-clock origin moved (CPU starvation)
   double time_to_start_s_ = 0.0;
   double wall_s_ = 0.0;
 };

@@ -1,6 +1,7 @@
 #include "kairos/record/recorder.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -20,9 +21,13 @@ const char* kHeader =
     "thrust_n,tau_x,tau_y,tau_z,ref_x,ref_y,ref_z,err_m,att_err_deg\n";
 
 void append(std::string& b, double v) {
+  // std::to_chars with a precision is specified to print exactly what
+  // printf("%.9g") prints, at a fraction of its cost (the CSV is the sim's
+  // hottest code at 1 kHz).
   char tmp[32];
-  const int n = std::snprintf(tmp, sizeof tmp, "%.9g,", v);
-  b.append(tmp, static_cast<std::size_t>(n));
+  const auto r = std::to_chars(tmp, tmp + sizeof tmp - 1, v, std::chars_format::general, 9);
+  *r.ptr = ',';
+  b.append(tmp, static_cast<std::size_t>(r.ptr + 1 - tmp));
 }
 void append_state(std::string& b, const core::VehicleState& s) {
   for (int i = 0; i < 3; ++i) append(b, s.p_w[i]);

@@ -82,6 +82,13 @@ std::vector<core::VehicleState> initial_states(const Scenario& s, std::size_t n,
 /// Plans for n vehicles starting from `initial` (catch: ring + CAPT assignment).
 plan::PlanResult make_plans(const Scenario& s, const std::vector<core::VehicleState>& initial);
 
+/// Last step index of a run: duration / dt (every process computes it so).
+std::uint64_t last_step(const Scenario& s);
+/// trajectory.csv decimation: every n-th step. `log_hz` > 0 is the user's
+/// rate; otherwise the scenario's, thinned to 100 Hz above 16 vehicles and to
+/// 2 Hz above 100, so that a large swarm's run directory stays small.
+std::uint64_t log_every(const Scenario& s, double log_hz, std::size_t agents);
+
 /// The sim's world for n vehicles.
 world::WorldConfig world_config(const Scenario& s, const std::vector<core::VehicleState>& initial, std::uint64_t seed);
 

@@ -41,10 +41,5 @@ int parse_cli(CLI::App& app, int argc, char** argv);
 double uptime_s();
 void mark_process_start();
 
-/// Last step index of a run (duration / dt), as the in-process runner computes it.
-std::uint64_t last_step(double duration_s, double dt_s);
-/// CSV decimation, the same rule as launch::resolve() (duplicated: resolve()
-/// lives in the launcher executable, which links the controller).
-std::uint64_t log_every(double scenario_log_hz, double cli_log_hz, std::size_t agents, double dt_s);
 
 }  // namespace kairos::node

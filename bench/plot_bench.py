@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""Plots for kairos-bench (run with Debian's /usr/bin/python3, which has matplotlib).
+
+  plot_bench.py latency DIR   DIR/latency_samples.csv -> DIR/latency_cdf.png
+  plot_bench.py scale DIR     DIR/scale.json          -> DIR/scale.png
+"""
+import csv
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def latency(d):
+    data = {}
+    with open(d + "/latency_samples.csv") as f:
+        for row in csv.DictReader(f):
+            data.setdefault(row["source"], []).append(int(row["rtt_ns"]) / 1000.0)
+    meta = {}
+    try:
+        with open(d + "/latency.json") as f:
+            meta = json.load(f)
+    except (OSError, ValueError):
+        pass
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for name, v in sorted(data.items()):
+        v.sort()
+        n = len(v)
+        ys = [(i + 1) / n for i in range(n)]
+        p50 = v[n // 2]
+        ax.plot(v, ys, label="%s (n=%d, p50 %.1f us, p99 %.1f us)" % (name, n, p50, v[min(n - 1, int(0.99 * n))]))
+    dp = meta.get("ddsperf", {}).get("rtt_us_approx")
+    if dp and dp.get("p50"):
+        ax.axvline(dp["p50"], color="gray", ls=":", label="ddsperf 2 x half-RTT p50 %.1f us" % dp["p50"])
+    ax.set_xscale("log")
+    ax.set_xlabel("round trip state -> command [us] (log)")
+    ax.set_ylabel("CDF")
+    ax.set_title("kairos closed loop vs raw %s ping-pong (ratio p50 %.2f, p99 %.2f)"
+                 % (meta.get("dds", "?"), meta.get("ratio_p50", 0), meta.get("ratio_p99", 0)), fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(d + "/latency_cdf.png", dpi=110)
+
+
+def scale(d):
+    with open(d + "/scale.json") as f:
+        pts = json.load(f)
+    pts = [p for p in pts if p.get("realtime_factor") is not None]
+    if not pts:
+        return
+    mode = pts[0].get("mode", "?")
+    dds = pts[0].get("dds", "?")
+    n = [p["agents"] for p in pts]
+    fig, axs = plt.subplots(2, 2, figsize=(10, 7))
+    ax = axs[0][0]
+    if mode == "lockstep":
+        ax.plot(n, [p["realtime_factor"] for p in pts], "o-")
+        ax.set_ylabel("real-time factor (sim s / wall s)")
+        ax.axhline(1.0, color="gray", ls=":")
+        ax.set_yscale("log")
+    else:
+        ax.plot(n, [100.0 * (p.get("late_fraction") or 0) for p in pts], "o-", label="late commands [%]")
+        ax.plot(n, [p.get("p99_age_steps") or 0 for p in pts], "s-", label="p99 command age [steps]")
+        ax.legend(fontsize=8)
+    ax = axs[0][1]
+    ax.plot(n, [p.get("rss_mb_per_agent") or 0 for p in pts], "o-", label="mean of peaks")
+    ax.plot(n, [p.get("rss_mb_per_agent_max") or 0 for p in pts], "s--", label="max")
+    ax.set_ylabel("agent VmRSS [MB]")
+    ax.legend(fontsize=8)
+    ax = axs[1][0]
+    ax.plot(n, [p.get("discovery_s") or 0 for p in pts], "o-")
+    ax.set_ylabel("time to all matched & ready [s]")
+    ax = axs[1][1]
+    ax.plot(n, [1e3 * (p.get("max_arrival_error_m") or 0) for p in pts], "o-")
+    ax.axhline(5.0, color="red", ls=":", label="5 mm")
+    ax.set_ylabel("max e(t_b) [mm]")
+    ax.legend(fontsize=8)
+    for row in axs:
+        for a in row:
+            a.set_xscale("log", base=2)
+            a.set_xlabel("agents N")
+            a.grid(True, alpha=0.3)
+    fig.suptitle("kairos scale: %s, %s" % (dds, mode))
+    fig.tight_layout()
+    fig.savefig(d + "/scale.png", dpi=100)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3 or sys.argv[1] not in ("latency", "scale"):
+        sys.exit(__doc__)
+    {"latency": latency, "scale": scale}[sys.argv[1]](sys.argv[2])

@@ -1,0 +1,749 @@
+// kairos-bench: transport benchmarks of the real processes.
+//
+//   kairos-bench latency [--dds V] [--samples N] [--rounds R] [--out DIR]
+//     The closed loop kairos-sim <-> kairos-agent (lockstep, 1 vehicle): per
+//     step the time from the sim writing VehicleState k to the sim holding
+//     the agent's Command answering k (the sim's --latency-out record), and,
+//     interleaved round by round (kairos, raw, raw, kairos, ...), a raw
+//     ping-pong written against the vendor's own API with the same types,
+//     QoS and process layout (kairos-bench-raw-<vendor>). Then Cyclone's
+//     ddsperf ping/pong as an outside reference. Writes DIR/latency.json,
+//     DIR/latency_samples.csv, DIR/latency_cdf.png.
+//
+//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--out DIR]
+//     For each N: `kairos run scenarios/catch.yaml --agents N --dds V --mode M
+//     --no-plot --out DIR/N`, sampling VmRSS of the kairos-agent processes.
+//     Writes DIR/scale.json and DIR/scale.png.
+//
+// Exit codes: 0 ok, 1 a run failed its criteria (figures still written),
+// 2 a benchmark could not run, 3 usage.
+#include <signal.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "proc.hpp"
+
+#ifndef KAIROS_SOURCE_DIR
+#define KAIROS_SOURCE_DIR "."
+#endif
+
+namespace kb = kairos::bench;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+bool file_exists(const std::string& p) { return access(p.c_str(), F_OK) == 0; }
+bool executable(const std::string& p) { return access(p.c_str(), X_OK) == 0; }
+
+std::string default_scenario() {
+  const std::vector<std::string> candidates{"scenarios/catch.yaml", std::string(KAIROS_SOURCE_DIR) + "/scenarios/catch.yaml"};
+  for (const std::string& p : candidates)
+    if (file_exists(p)) return p;
+  return "scenarios/catch.yaml";
+}
+
+std::string absolute(const std::string& p) {
+  if (!p.empty() && p[0] == '/') return p;
+  char cwd[4096];
+  if (!getcwd(cwd, sizeof cwd)) return p;
+  return std::string(cwd) + "/" + p;
+}
+
+// Domain ids outside the conformance (10..49) and interop ranges, random per
+// run so that concurrent benchmarks and tests on the same host do not meet.
+int fresh_domain() {
+  static std::mt19937 rng(static_cast<unsigned>(getpid()) ^
+                          static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  return 120 + static_cast<int>(rng() % 110);  // 120..229
+}
+
+struct Pct {
+  double p50 = 0, p90 = 0, p99 = 0, max = 0, mean = 0;
+  std::size_t n = 0;
+};
+// Nearest-rank percentiles of samples in ns, reported in us.
+Pct percentiles(std::vector<std::int64_t> v) {
+  Pct p;
+  p.n = v.size();
+  if (v.empty()) return p;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) {
+    std::size_t i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    i = std::clamp<std::size_t>(i, 1, v.size());
+    return static_cast<double>(v[i - 1]) * 1e-3;
+  };
+  p.p50 = at(0.50);
+  p.p90 = at(0.90);
+  p.p99 = at(0.99);
+  p.max = static_cast<double>(v.back()) * 1e-3;
+  double s = 0;
+  for (auto x : v) s += static_cast<double>(x);
+  p.mean = s / static_cast<double>(v.size()) * 1e-3;
+  return p;
+}
+json pct_json(const Pct& p) {
+  return json{{"p50", p.p50}, {"p90", p.p90}, {"p99", p.p99}, {"max", p.max}, {"mean", p.mean}, {"n", p.n}};
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+std::string tail_of(const std::string& path, std::size_t lines = 6) {
+  std::ifstream f(path);
+  std::vector<std::string> all;
+  std::string l;
+  while (std::getline(f, l)) all.push_back(l);
+  std::string out;
+  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) out += "    " + all[i] + "\n";
+  return out;
+}
+
+// Runs /usr/bin/python3 bench/plot_bench.py KIND DIR (Debian's interpreter sees matplotlib).
+void plot(const std::string& kind, const std::string& dir) {
+  std::string script = kb::self_dir() + "/plot_bench.py";
+  if (!file_exists(script)) script = std::string(KAIROS_SOURCE_DIR) + "/bench/plot_bench.py";
+  const std::string py = file_exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  kb::Child c({py, script, kind, dir}, dir + "/plot.log");
+  const int rc = c.wait_for(120s);
+  if (rc != 0) std::fprintf(stderr, "kairos-bench: plotting failed (rc %d), see %s/plot.log\n", rc, dir.c_str());
+}
+
+// ============================================================== latency ====
+
+struct LatencyOptions {
+  std::string dds = "cyclone";
+  long samples = 5000;
+  int rounds = 5;
+  long warmup = 200;
+  std::string out;
+  std::string scenario;
+  double ddsperf_s = 5.0;
+  double timeout_s = 120.0;
+  bool keep_runs = true;
+};
+
+// A copy of the scenario whose run yields `steps_wanted` lockstep steps
+// (duration = steps * dt; t_b and the capture window scaled inside it), with
+// a thin trajectory log. Only the latency is of interest, not the flight.
+std::string short_scenario(const std::string& src, const std::string& dst, long steps_wanted, std::string& err) {
+  std::ifstream f(src);
+  if (!f) {
+    err = "cannot read scenario " + src;
+    return "";
+  }
+  double dt = 0.001;
+  std::vector<std::string> lines;
+  std::string l;
+  while (std::getline(f, l)) lines.push_back(l);
+  for (const auto& x : lines) {
+    const auto p = x.find("dt_s:");
+    if (p != std::string::npos) dt = std::atof(x.c_str() + p + 5);
+  }
+  const double dur = static_cast<double>(steps_wanted) * dt;
+  auto set = [&](std::string& line, const std::string& key, double v) {
+    const auto p = line.find(key + ":");
+    if (p == std::string::npos) return false;
+    const auto hash = line.find('#', p);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6f", v);
+    line = line.substr(0, p) + key + ": " + buf + (hash != std::string::npos ? "   " + line.substr(hash) : "");
+    return true;
+  };
+  for (auto& x : lines) {
+    set(x, "duration_s", dur) || set(x, "t_b_s", std::min(dur * 0.5, 5.0)) || set(x, "capture_s", dur * 0.25) ||
+        set(x, "log_hz", 10.0) || set(x, "start_s", dur * 0.5);
+  }
+  std::ofstream o(dst);
+  for (const auto& x : lines) o << x << '\n';
+  if (!o) {
+    err = "cannot write " + dst;
+    return "";
+  }
+  return dst;
+}
+
+bool sim_has_latency_out(const std::string& bin) {
+  const std::string tmp = "/tmp/kairos-bench-simhelp-" + std::to_string(getpid()) + ".txt";
+  kb::Child c({bin + "/kairos-sim", "--help"}, tmp);
+  c.wait_for(10s);
+  const bool yes = kb::slurp(tmp).find("--latency-out") != std::string::npos;
+  unlink(tmp.c_str());
+  return yes;
+}
+
+struct RunResult {
+  bool ok = false;
+  std::string error;
+  std::vector<std::int64_t> rtt_ns;
+  std::vector<std::uint64_t> steps;
+};
+
+// One kairos closed-loop run: sim + planner + 1 agent, lockstep.
+RunResult run_kairos(const LatencyOptions& o, const std::string& bin, const std::string& scen, const std::string& dir,
+                     bool latency_out) {
+  RunResult r;
+  kb::make_dirs(dir);
+  const std::string d = std::to_string(fresh_domain());
+  const std::string csv = dir + "/latency.csv";
+  std::vector<std::string> sim{bin + "/kairos-sim", "--scenario", scen, "--agents", "1", "--mode", "lockstep",
+                               "--dds", o.dds, "--domain", d, "--out", dir};
+  if (latency_out) sim.insert(sim.end(), {"--latency-out", csv});
+  kb::Child cs(sim, dir + "/sim.log");
+  kb::Child cp({bin + "/kairos-planner", "--scenario", scen, "--agents", "1", "--dds", o.dds, "--domain", d, "--out", dir},
+               dir + "/planner.log");
+  kb::Child ca({bin + "/kairos-agent", "--id", "0", "--scenario", scen, "--dds", o.dds, "--domain", d},
+               dir + "/agent.log");
+  const double t_end = kb::mono_s() + o.timeout_s;
+  int rc = -1;
+  while (kb::mono_s() < t_end && !g_stop.load()) {
+    rc = cs.wait_for(50ms);
+    if (rc >= 0) break;
+  }
+  if (rc < 0) {
+    cs.stop();
+    r.error = "kairos-sim did not finish within " + std::to_string(static_cast<int>(o.timeout_s)) + " s";
+  }
+  ca.wait_for(3s);
+  ca.stop();
+  cp.wait_for(1s);
+  cp.stop();
+  if (rc != 0 && rc != 1) {  // 1: flight criteria (irrelevant here: shortened scenario)
+    if (r.error.empty()) r.error = "kairos-sim exited " + std::to_string(rc) + ":\n" + tail_of(dir + "/sim.log");
+    return r;
+  }
+  if (latency_out) {
+    std::ifstream f(csv);
+    std::string line;
+    std::getline(f, line);  // header step,vehicle,rtt_ns
+    while (std::getline(f, line)) {
+      const auto c = split_csv_line(line);
+      if (c.size() < 3) continue;
+      const std::uint64_t step = std::stoull(c[0]);
+      if (static_cast<long>(step) < o.warmup) continue;
+      r.steps.push_back(step);
+      r.rtt_ns.push_back(std::stoll(c[2]));
+    }
+    if (r.rtt_ns.empty()) {
+      r.error = "no samples in " + csv;
+      return r;
+    }
+  }
+  r.ok = true;
+  return r;
+}
+
+RunResult run_raw(const LatencyOptions& o, const std::string& bin, long samples, const std::string& dir) {
+  RunResult r;
+  kb::make_dirs(dir);
+  const std::string exe = bin + "/kairos-bench-raw-" + o.dds;
+  const std::string d = std::to_string(fresh_domain());
+  const std::string csv = dir + "/raw.csv";
+  const std::string n = std::to_string(samples), w = std::to_string(o.warmup), t = std::to_string(o.timeout_s);
+  kb::Child pong({exe, "--role", "pong", "--id", "0", "--domain", d, "--samples", n, "--warmup", w, "--timeout-s", t},
+                dir + "/pong.log");
+  kb::Child ping({exe, "--role", "ping", "--domain", d, "--samples", n, "--warmup", w, "--timeout-s", t, "--out", csv},
+                 dir + "/ping.log");
+  int rc = -1;
+  const double t_end = kb::mono_s() + o.timeout_s + 5;
+  while (kb::mono_s() < t_end && !g_stop.load()) {
+    rc = ping.wait_for(50ms);
+    if (rc >= 0) break;
+  }
+  if (rc < 0) ping.stop();
+  pong.wait_for(2s);
+  pong.stop();
+  if (rc != 0) {
+    r.error = exe + " ping exited " + std::to_string(rc) + ":\n" + tail_of(dir + "/ping.log");
+    return r;
+  }
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  while (std::getline(f, line)) {
+    const auto c = split_csv_line(line);  // step,vehicle,rtt_ns
+    if (c.size() < 3) continue;
+    r.steps.push_back(std::stoull(c[0]));
+    r.rtt_ns.push_back(std::stoll(c[2]));
+  }
+  r.ok = !r.rtt_ns.empty();
+  if (!r.ok) r.error = "no samples in " + csv;
+  return r;
+}
+
+// Cyclone's ddsperf: "ping size S" against "pong" in another process. It
+// prints half the round trip; we keep its last (steady) report.
+json run_ddsperf(const LatencyOptions& o, const std::string& dir) {
+  const std::string exe = "/usr/bin/ddsperf";
+  if (!executable(exe)) return json{{"available", false}, {"note", "/usr/bin/ddsperf not installed (cyclonedds-tools)"}};
+  const std::string d = std::to_string(fresh_domain());
+  char dur[32];
+  std::snprintf(dur, sizeof dur, "%.0f", std::max(2.0, o.ddsperf_s));
+  kb::Child pong({exe, "-i", d, "-D", dur, "pong"}, dir + "/ddsperf_pong.log");
+  kb::Child ping({exe, "-i", d, "-D", dur, "ping", "size", "136"}, dir + "/ddsperf_ping.log");
+  const auto grace = std::chrono::milliseconds(static_cast<long>((std::atof(dur) + 10) * 1000));
+  int rc = ping.wait_for(grace);
+  if (rc < 0) rc = ping.stop();
+  pong.wait_for(2s);
+  pong.stop();
+  std::ifstream f(dir + "/ddsperf_ping.log");
+  std::string line, last;
+  int reports = 0;
+  while (std::getline(f, line))
+    if (line.find(" 50% ") != std::string::npos && line.find("size") != std::string::npos) {
+      last = line;
+      ++reports;
+    }
+  json j{{"available", true}, {"command", "ddsperf -i D -D " + std::string(dur) + " ping size 136 / ddsperf -i D pong"},
+         {"exit_code", rc}, {"reports", reports}};
+  if (last.empty()) {
+    j["note"] = "no latency report in ddsperf output";
+    return j;
+  }
+  auto field = [&](const std::string& key) -> double {
+    const auto p = last.find(" " + key + " ");
+    if (p == std::string::npos) return NAN;
+    return std::atof(last.c_str() + p + key.size() + 2);
+  };
+  const double h50 = field("50%"), h90 = field("90%"), h99 = field("99%"), hmax = field("max"), hmean = field("mean");
+  j["last_report"] = last;
+  j["half_rtt_us"] = {{"p50", h50}, {"p90", h90}, {"p99", h99}, {"max", hmax}, {"mean", hmean}};
+  j["rtt_us_approx"] = {{"p50", 2 * h50}, {"p90", 2 * h90}, {"p99", 2 * h99}};
+  j["note"] = "ddsperf prints half the round trip (KS topic, 136-byte payload, keep-last 1 reliable, listener); "
+              "rtt_us_approx = 2 x its percentiles (percentiles of halves, not of sums)";
+  return j;
+}
+
+int cmd_latency(const LatencyOptions& o_in) {
+  LatencyOptions o = o_in;
+  const std::string bin = kb::self_dir();
+  if (o.out.empty()) o.out = "bench-out/latency-" + o.dds;
+  if (!kb::make_dirs(o.out)) {
+    std::fprintf(stderr, "kairos-bench: cannot create %s\n", o.out.c_str());
+    return 3;
+  }
+  const std::vector<std::string> needed{"kairos-sim", "kairos-agent", "kairos-planner", "kairos-bench-raw-" + o.dds};
+  for (const std::string& exe : needed) {
+    if (!executable(bin + "/" + exe)) {
+      std::fprintf(stderr, "kairos-bench: %s/%s not built (build the targets kairos-sim kairos-agent kairos-planner %s)\n",
+                   bin.c_str(), exe.c_str(), ("kairos-bench-raw-" + o.dds).c_str());
+      return 2;
+    }
+  }
+  const bool latency_out = sim_has_latency_out(bin);
+  if (!latency_out)
+    std::fprintf(stderr, "kairos-bench: kairos-sim has no --latency-out: kairos figures come from the RTT histogram in "
+                         "metrics.json (1 us bins), no per-sample CDF\n");
+  const long per_round = std::max<long>(1, (o.samples + o.rounds - 1) / o.rounds);
+  std::string err;
+  const std::string scen = short_scenario(o.scenario, absolute(o.out) + "/latency_scenario.yaml", per_round + o.warmup, err);
+  if (scen.empty()) {
+    std::fprintf(stderr, "kairos-bench: %s\n", err.c_str());
+    return 3;
+  }
+  std::vector<std::int64_t> kairos_all, raw_all;
+  std::ofstream samples(o.out + "/latency_samples.csv");
+  samples << "source,round,step,rtt_ns\n";
+  json rounds = json::array();
+  json hist_fallback = json::array();
+  for (int r = 0; r < o.rounds && !g_stop.load(); ++r) {
+    // Alternate the order (K R, R K, K R, ...) so that drift cancels.
+    const bool kairos_first = r % 2 == 0;
+    for (int half = 0; half < 2; ++half) {
+      const bool do_kairos = (half == 0) == kairos_first;
+      const std::string rd = o.out + "/runs/" + std::to_string(r) + (do_kairos ? "-kairos" : "-raw");
+      std::fprintf(stderr, "kairos-bench latency %s: round %d/%d %s (%ld samples)...\n", o.dds.c_str(), r + 1, o.rounds,
+                   do_kairos ? "kairos" : "raw", per_round);
+      const RunResult res = do_kairos ? run_kairos(o, bin, scen, rd, latency_out) : run_raw(o, bin, per_round, rd);
+      if (!res.ok) {
+        std::fprintf(stderr, "kairos-bench: %s round %d failed: %s\n", do_kairos ? "kairos" : "raw", r + 1, res.error.c_str());
+        return 2;
+      }
+      auto& all = do_kairos ? kairos_all : raw_all;
+      all.insert(all.end(), res.rtt_ns.begin(), res.rtt_ns.end());
+      for (std::size_t i = 0; i < res.rtt_ns.size(); ++i)
+        samples << (do_kairos ? "kairos" : "raw") << ',' << r << ',' << res.steps[i] << ',' << res.rtt_ns[i] << '\n';
+      const Pct p = percentiles(res.rtt_ns);
+      json jr{{"round", r}, {"source", do_kairos ? "kairos" : "raw"}, {"rtt_us", pct_json(p)}};
+      if (do_kairos && !latency_out) {
+        std::ifstream mf(rd + "/metrics.json");
+        const json m = json::parse(mf, nullptr, false);
+        if (!m.is_discarded())
+          jr["metrics_rtt_us"] = {{"p50", m.value("command_rtt_p50_us", 0.0)}, {"p99", m.value("command_rtt_p99_us", 0.0)},
+                                  {"max", m.value("command_rtt_max_us", 0.0)}};
+        hist_fallback.push_back(jr["metrics_rtt_us"]);
+      }
+      rounds.push_back(jr);
+      std::fprintf(stderr, "  -> p50 %.1f us p99 %.1f us\n", p.p50, p.p99);
+    }
+  }
+  samples.close();
+  if (g_stop.load()) return 130;
+  std::fprintf(stderr, "kairos-bench latency: ddsperf reference...\n");
+  const json dp = run_ddsperf(o, o.out);
+  const Pct pk = percentiles(kairos_all), pr = percentiles(raw_all);
+  json j;
+  j["dds"] = o.dds;
+  j["samples"] = std::min(pk.n, pr.n);
+  j["samples_kairos"] = pk.n;
+  j["samples_raw"] = pr.n;
+  j["rounds"] = o.rounds;
+  j["warmup_per_run"] = o.warmup;
+  j["kairos_rtt_us"] = pct_json(pk);
+  j["raw_rtt_us"] = pct_json(pr);
+  if (!latency_out) {
+    // Fallback: median over rounds of the sim's histogram percentiles.
+    auto med = [&](const char* key) {
+      std::vector<double> v;
+      for (const auto& h : hist_fallback) v.push_back(h.value(key, 0.0));
+      std::sort(v.begin(), v.end());
+      return v.empty() ? 0.0 : v[v.size() / 2];
+    };
+    j["kairos_rtt_us"] = {{"p50", med("p50")}, {"p90", nullptr}, {"p99", med("p99")}, {"max", med("max")},
+                          {"source", "metrics.json command_rtt_*_us (sim histogram), median over rounds"}};
+  }
+  const double k50 = j["kairos_rtt_us"]["p50"].get<double>(), k99 = j["kairos_rtt_us"]["p99"].get<double>();
+  j["ratio_p50"] = pr.p50 > 0 ? k50 / pr.p50 : 0.0;
+  j["ratio_p99"] = pr.p99 > 0 ? k99 / pr.p99 : 0.0;
+  j["targets"] = {{"ratio_p50_max", 1.25}, {"ratio_p99_max", 1.5},
+                  {"ratio_p50_met", j["ratio_p50"].get<double>() <= 1.25},
+                  {"ratio_p99_met", j["ratio_p99"].get<double>() <= 1.5}};
+  j["per_round"] = rounds;
+  j["ddsperf"] = dp;
+  j["method"] = "kairos: kairos-sim + kairos-planner + kairos-agent (listener dispatch), lockstep, 1 vehicle; "
+                "rtt = sim's listener receive time of Command k - VehicleState k stamp_ns (CLOCK_MONOTONIC at write). "
+                "raw: kairos-bench-raw-" + o.dds + " ping/pong, same types/QoS/layout. Rounds alternate order.";
+  j["host"] = {{"nproc", std::thread::hardware_concurrency()}};
+  {
+    std::ofstream f(o.out + "/latency.json");
+    f << j.dump(2) << '\n';
+  }
+  std::fprintf(stderr, "kairos-bench latency %s: kairos p50 %.1f p99 %.1f us, raw p50 %.1f p99 %.1f us, ratio p50 %.2f p99 %.2f\n",
+               o.dds.c_str(), k50, k99, pr.p50, pr.p99, j["ratio_p50"].get<double>(), j["ratio_p99"].get<double>());
+  if (latency_out) plot("latency", o.out);
+  std::printf("%s/latency.json\n", o.out.c_str());
+  return 0;
+}
+
+// ================================================================ scale ====
+
+// The bare lockstep prototype (kairos-bench-raw-<vendor> ping --vehicles N
+// and N pong processes): its real-time factor at dt = 1 ms and match time.
+json raw_lockstep(const std::string& dds, const std::string& bin, int n, long steps, double timeout_s,
+                  const std::string& dir) {
+  kb::make_dirs(dir);
+  const std::string exe = bin + "/kairos-bench-raw-" + dds;
+  if (!executable(exe)) return json{{"error", exe + " not built"}};
+  const std::string d = std::to_string(fresh_domain());
+  const std::string ns = std::to_string(steps), t = std::to_string(timeout_s);
+  std::vector<kb::Child> pongs;
+  for (int i = 0; i < n; ++i)
+    pongs.emplace_back(std::vector<std::string>{exe, "--role", "pong", "--id", std::to_string(i), "--domain", d, "--samples",
+                                                ns, "--warmup", "0", "--timeout-s", t},
+                       i < 4 ? dir + "/pong" + std::to_string(i) + ".log" : std::string());
+  kb::Child ping({exe, "--role", "ping", "--vehicles", std::to_string(n), "--domain", d, "--samples", ns, "--warmup", "0",
+                  "--timeout-s", t, "--out", dir + "/raw.csv"},
+                 dir + "/ping.log");
+  int rc = -1;
+  const double t_end = kb::mono_s() + timeout_s + 5;
+  while (kb::mono_s() < t_end && !g_stop.load()) {
+    rc = ping.wait_for(100ms);
+    if (rc >= 0) break;
+  }
+  if (rc < 0) ping.stop();
+  for (auto& p : pongs) p.wait_for(100ms);
+  pongs.clear();  // stops the rest
+  std::ifstream f(dir + "/raw.csv.json");
+  json j = json::parse(f, nullptr, false);
+  unlink((dir + "/raw.csv").c_str());  // per-sample rows of the scale baseline are not kept (size)
+  if (rc != 0 || j.is_discarded()) return json{{"error", "raw ping exited " + std::to_string(rc)}, {"log", tail_of(dir + "/ping.log")}};
+  return j;
+}
+
+struct ScaleOptions {
+  std::string dds = "cyclone";
+  std::string agents = "1,2,4,8,16,32,64";
+  std::string mode = "lockstep";
+  std::string out;
+  std::string scenario;
+  double point_timeout_s = 300.0;
+  double rate = 1.0;
+  bool raw = false;
+};
+
+json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out) {
+  timed_out = false;
+  kb::make_dirs(dir);
+  std::vector<std::string> argv{bin + "/kairos", "run", o.scenario, "--agents", std::to_string(n), "--dds", o.dds,
+                                "--mode", o.mode, "--no-plot", "--out", dir};
+  if (o.mode == "realtime") argv.insert(argv.end(), {"--rate", std::to_string(o.rate)});
+  const double t0 = kb::mono_s();
+  kb::Child run(argv, dir + "/../" + std::to_string(n) + ".kairos.log");
+  std::map<pid_t, long> peak_kb;        // per agent pid: max VmRSS
+  std::map<pid_t, double> sum_kb;       // per agent pid: sum of samples
+  std::map<pid_t, long> count;
+  std::map<pid_t, long> anon_peak_kb, pss_peak_kb;  // private (anonymous) pages; proportional share
+  long sim_peak_kb = 0;
+  int sample_no = 0;
+  double first_all_agents_s = -1;
+  int rc = -1;
+  double next_progress = t0 + 10;
+  while (!g_stop.load()) {
+    rc = run.wait_for(200ms);
+    if (rc >= 0) break;
+    const auto agents = kb::children_named(run.pid(), "kairos-agent");
+    if (first_all_agents_s < 0 && static_cast<int>(agents.size()) == n) first_all_agents_s = kb::mono_s() - t0;
+    for (pid_t p : agents) {
+      const long kb_ = kb::vm_rss_kb(p);
+      if (kb_ <= 0) continue;
+      peak_kb[p] = std::max(peak_kb[p], kb_);
+      sum_kb[p] += static_cast<double>(kb_);
+      ++count[p];
+      anon_peak_kb[p] = std::max(anon_peak_kb[p], kb::status_kb(p, "RssAnon"));
+      if (sample_no % 5 == 0) pss_peak_kb[p] = std::max(pss_peak_kb[p], kb::pss_kb(p));  // smaps_rollup costs more: 1 Hz
+    }
+    ++sample_no;
+    for (pid_t p : kb::children_named(run.pid(), "kairos-sim")) sim_peak_kb = std::max(sim_peak_kb, kb::vm_rss_kb(p));
+    const double now = kb::mono_s();
+    if (now - t0 > o.point_timeout_s) {
+      timed_out = true;
+      run.stop(5000ms);
+      break;
+    }
+    if (now >= next_progress) {
+      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d running for %.0f s (%zu agent processes)\n", o.dds.c_str(),
+                   o.mode.c_str(), n, now - t0, agents.size());
+      next_progress += 10;
+    }
+  }
+  if (g_stop.load()) run.stop();
+  const double wall = kb::mono_s() - t0;
+  json p{{"agents", n}, {"mode", o.mode}, {"dds", o.dds}, {"exit_code", rc}, {"launcher_wall_s", wall}};
+  double avg_peak = 0, max_peak = 0, avg_mean = 0;
+  for (const auto& [pid, pk] : peak_kb) {
+    avg_peak += static_cast<double>(pk);
+    max_peak = std::max(max_peak, static_cast<double>(pk));
+    avg_mean += sum_kb[pid] / static_cast<double>(std::max<long>(1, count[pid]));
+  }
+  const double na = static_cast<double>(std::max<std::size_t>(1, peak_kb.size()));
+  p["rss_mb_per_agent"] = peak_kb.empty() ? json(nullptr) : json(avg_peak / na / 1024.0);  // mean over agents of peak
+  p["rss_mb_per_agent_mean"] = peak_kb.empty() ? json(nullptr) : json(avg_mean / na / 1024.0);
+  p["rss_mb_per_agent_max"] = peak_kb.empty() ? json(nullptr) : json(max_peak / 1024.0);
+  auto mean_mb = [](const std::map<pid_t, long>& m) -> json {
+    if (m.empty()) return nullptr;
+    double a = 0;
+    for (const auto& kv : m) a += static_cast<double>(kv.second);
+    return a / static_cast<double>(m.size()) / 1024.0;
+  };
+  p["rss_anon_mb_per_agent"] = mean_mb(anon_peak_kb);
+  p["pss_mb_per_agent"] = mean_mb(pss_peak_kb);
+  p["rss_note"] = "rss_mb_per_agent: mean over agents of each agent's peak VmRSS (includes shared library pages); "
+                  "rss_anon: private anonymous pages; pss: proportional set size (shared pages divided among users)";
+  p["rss_mb_sim"] = sim_peak_kb > 0 ? json(static_cast<double>(sim_peak_kb) / 1024.0) : json(nullptr);
+  p["agent_processes_seen"] = peak_kb.size();
+  if (timed_out) {
+    p["timed_out"] = true;
+    p["note"] = "point exceeded " + std::to_string(static_cast<int>(o.point_timeout_s)) + " s wall; stopped";
+  }
+  std::ifstream mf(dir + "/metrics.json");
+  const json m = json::parse(mf, nullptr, false);
+  if (m.is_discarded() || !m.is_object()) {
+    p["realtime_factor"] = nullptr;
+    p["late_fraction"] = nullptr;
+    p["p99_age_steps"] = nullptr;
+    p["discovery_s"] = nullptr;
+    p["success"] = false;
+    p["note"] = p.value("note", std::string()) + " no metrics.json (see " + dir + "/logs)";
+    return p;
+  }
+  p["realtime_factor"] = m.value("realtime_factor", 0.0);
+  p["wall_s"] = m.value("wall_s", 0.0);
+  p["sim_s"] = m.value("sim_s", 0.0);
+  p["exit_reason"] = m.value("exit_reason", std::string());
+  const double steps = static_cast<double>(m.value("steps", 0));
+  long late = 0, missing = 0, lost = 0;
+  double max_err = 0;
+  bool all_within = m.contains("vehicles") && m["vehicles"].is_array() && static_cast<int>(m["vehicles"].size()) == n;
+  if (m.contains("vehicles") && m["vehicles"].is_array()) {
+    for (const auto& v : m["vehicles"]) {
+      late += v.value("late_commands", 0L);
+      missing += v.value("missing_commands", 0L);
+      lost += v.value("lost", false) ? 1 : 0;
+      if (!v["arrival_error_m"].is_number()) {  // null: not finite (lost / diverged)
+        all_within = false;
+        max_err = INFINITY;
+        continue;
+      }
+      const double e = v["arrival_error_m"].get<double>();
+      max_err = std::max(max_err, e);
+      if (!(e <= 0.005)) all_within = false;
+    }
+  }
+  const double denom = steps * n;
+  p["late_fraction"] = o.mode == "realtime" && denom > 0 ? json(static_cast<double>(late) / denom) : json(o.mode == "realtime" ? nullptr : json(0.0));
+  p["late_commands"] = late;
+  p["missing_commands"] = missing;
+  p["lost_vehicles"] = lost;
+  p["p99_age_steps"] = m.contains("command_age_p99_steps") ? m["command_age_p99_steps"] : json(nullptr);
+  p["command_rtt_p50_us"] = m.value("command_rtt_p50_us", 0.0);
+  p["command_rtt_p99_us"] = m.value("command_rtt_p99_us", 0.0);
+  p["discovery_s"] = m.contains("time_to_start_s") ? m["time_to_start_s"] : json(first_all_agents_s);
+  p["discovery_note"] = "time_to_start_s of kairos-sim: its start until every agent matched, planned and flying";
+  p["max_arrival_error_m"] = std::isfinite(max_err) ? json(max_err) : json(nullptr);
+  p["success"] = all_within && !timed_out;
+  p["run_success"] = m.value("success", false);
+  return p;
+}
+
+std::vector<int> parse_list(const std::string& s) {
+  std::vector<int> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    const int n = std::stoi(item);
+    if (n < 1) throw std::invalid_argument("agent count < 1");
+    v.push_back(n);
+  }
+  return v;
+}
+
+int cmd_scale(const ScaleOptions& o_in) {
+  ScaleOptions o = o_in;
+  const std::string bin = kb::self_dir();
+  if (o.out.empty()) o.out = "bench-out/scale-" + o.dds + "-" + o.mode;
+  std::vector<int> ns;
+  try {
+    ns = parse_list(o.agents);
+  } catch (const std::exception&) {
+    std::fprintf(stderr, "kairos-bench: --agents '%s' is not a list like 1,2,4,8\n", o.agents.c_str());
+    return 3;
+  }
+  if (!executable(bin + "/kairos")) {
+    std::fprintf(stderr, "kairos-bench: %s/kairos not built\n", bin.c_str());
+    return 2;
+  }
+  if (!kb::make_dirs(o.out)) {
+    std::fprintf(stderr, "kairos-bench: cannot create %s\n", o.out.c_str());
+    return 3;
+  }
+  o.scenario = absolute(o.scenario);
+  json all = json::array();
+  int rc = 0;
+  auto write = [&] {
+    std::ofstream f(o.out + "/scale.json");
+    f << all.dump(2) << '\n';
+  };
+  for (int n : ns) {
+    if (g_stop.load()) break;
+    std::fprintf(stderr, "kairos-bench scale %s %s: N=%d ...\n", o.dds.c_str(), o.mode.c_str(), n);
+    bool timed_out = false;
+    json p = scale_point(o, bin, n, o.out + "/" + std::to_string(n), timed_out);
+    auto num = [&](const char* k) { return p[k].is_number() ? p[k].get<double>() : NAN; };
+    std::fprintf(stderr,
+                 "  N=%d: rtf %.2f, late %.4f, p99 age %.0f, rss/agent %.1f MB (max %.1f, anon %.1f, pss %.1f), discovery %.1f s, success %s%s\n",
+                 n, num("realtime_factor"), num("late_fraction"), num("p99_age_steps"), num("rss_mb_per_agent"),
+                 num("rss_mb_per_agent_max"), num("rss_anon_mb_per_agent"), num("pss_mb_per_agent"), num("discovery_s"), p["success"].get<bool>() ? "yes" : "NO",
+                 timed_out ? " (TIMED OUT)" : "");
+    if (o.raw && o.mode == "lockstep" && !timed_out && !g_stop.load()) {
+      // Interleaved with the kairos point: the bare lockstep prototype at the same N.
+      const long steps = p.contains("sim_s") && p["sim_s"].is_number()
+                             ? std::lround(p["sim_s"].get<double>() * 1000.0)
+                             : 12000;
+      std::fprintf(stderr, "kairos-bench scale %s: N=%d raw lockstep baseline (%ld steps)...\n", o.dds.c_str(), n, steps);
+      const json r = raw_lockstep(o.dds, bin, n, steps, o.point_timeout_s, o.out + "/" + std::to_string(n) + "/raw");
+      p["raw"] = r;
+      if (r.contains("realtime_factor") && r["realtime_factor"].is_number() && num("realtime_factor") > 0) {
+        p["raw_realtime_factor"] = r["realtime_factor"];
+        p["rtf_ratio_kairos_over_raw"] = num("realtime_factor") / r["realtime_factor"].get<double>();
+        p["raw_matched_s"] = r.value("matched_s", 0.0);
+        std::fprintf(stderr, "  N=%d raw: rtf %.2f (kairos/raw %.2f), matched in %.1f s\n", n,
+                     r["realtime_factor"].get<double>(), p["rtf_ratio_kairos_over_raw"].get<double>(),
+                     r.value("matched_s", 0.0));
+      } else {
+        std::fprintf(stderr, "  N=%d raw baseline failed: %s\n", n, r.dump().c_str());
+      }
+    }
+    if (!p["success"].get<bool>()) rc = 1;
+    all.push_back(p);
+    write();
+    if (timed_out) {
+      std::fprintf(stderr, "kairos-bench scale: N=%d took more than %.0f s: stopping here\n", n, o.point_timeout_s);
+      break;
+    }
+  }
+  write();
+  plot("scale", o.out);
+  std::printf("%s/scale.json\n", o.out.c_str());
+  return g_stop.load() ? 130 : rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"kairos-bench: latency and scale benchmarks of the kairos processes over DDS", "kairos-bench"};
+  app.require_subcommand(1);
+  LatencyOptions lo;
+  lo.scenario = default_scenario();
+  CLI::App* lat = app.add_subcommand("latency", "closed-loop sim<->agent round trip vs a raw vendor-API ping-pong");
+  lat->add_option("--dds", lo.dds, "cyclone or fastdds (default cyclone)")->check(CLI::IsMember({"cyclone", "fastdds"}));
+  lat->add_option("--samples", lo.samples, "samples per side, split over the rounds (default 5000)")->check(CLI::PositiveNumber);
+  lat->add_option("--rounds", lo.rounds, "interleaved rounds kairos/raw (default 5)")->check(CLI::Range(1, 1000));
+  lat->add_option("--warmup", lo.warmup, "samples dropped at the start of every run (default 200)")->check(CLI::NonNegativeNumber);
+  lat->add_option("--out", lo.out, "output directory (default bench-out/latency-<dds>)");
+  lat->add_option("--scenario", lo.scenario, "scenario the sim and agent run (default scenarios/catch.yaml, shortened)");
+  lat->add_option("--ddsperf-s", lo.ddsperf_s, "ddsperf run length [s] (default 5)")->check(CLI::PositiveNumber);
+  lat->add_option("--timeout-s", lo.timeout_s, "bound on each run [s] (default 120)")->check(CLI::PositiveNumber);
+  ScaleOptions so;
+  so.scenario = default_scenario();
+  CLI::App* sc = app.add_subcommand("scale", "kairos run catch.yaml for N agents: real-time factor, lateness, RSS, discovery");
+  sc->add_option("--dds", so.dds, "cyclone or fastdds (default cyclone)")->check(CLI::IsMember({"cyclone", "fastdds"}));
+  sc->add_option("--agents", so.agents, "comma-separated agent counts (default 1,2,4,8,16,32,64)");
+  sc->add_option("--mode", so.mode, "lockstep (default) or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
+  sc->add_option("--rate", so.rate, "realtime: sim seconds per wall second (default 1 = 1 kHz at dt 1 ms)")
+      ->check(CLI::PositiveNumber);
+  sc->add_option("--out", so.out, "output directory (default bench-out/scale-<dds>-<mode>)");
+  sc->add_option("--scenario", so.scenario, "scenario (default scenarios/catch.yaml)");
+  sc->add_flag("--raw", so.raw, "lockstep: after each N also run the bare lockstep prototype (vendor API, N pong processes)");
+  sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 300)")
+      ->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 3;
+  }
+  struct sigaction sa{};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+  try {
+    if (lat->parsed()) return cmd_latency(lo);
+    return cmd_scale(so);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kairos-bench: error: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,178 @@
+#include "proc.hpp"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace kairos::bench {
+
+Child::Child(const std::vector<std::string>& argv, const std::string& log, const std::vector<std::string>& env) {
+  std::vector<char*> av;
+  for (const auto& a : argv) av.push_back(const_cast<char*>(a.c_str()));
+  av.push_back(nullptr);
+  pid_ = fork();
+  if (pid_ < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid_ == 0) {
+    setpgid(0, 0);  // own process group: stop() reaches grandchildren too
+    const int fd = open(log.empty() ? "/dev/null" : log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+    const int devnull = open("/dev/null", O_RDONLY);
+    if (devnull >= 0) dup2(devnull, 0);
+    for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
+    execv(av[0], av.data());
+    std::fprintf(stderr, "exec %s: %s\n", av[0], std::strerror(errno));
+    _exit(127);
+  }
+  setpgid(pid_, pid_);
+}
+
+Child::~Child() {
+  if (pid_ > 0 && !reaped_) stop(std::chrono::milliseconds(1000));
+}
+
+Child::Child(Child&& o) noexcept : pid_(o.pid_), status_(o.status_), reaped_(o.reaped_) { o.pid_ = -1; }
+Child& Child::operator=(Child&& o) noexcept {
+  if (this != &o) {
+    if (pid_ > 0 && !reaped_) stop(std::chrono::milliseconds(1000));
+    pid_ = o.pid_;
+    status_ = o.status_;
+    reaped_ = o.reaped_;
+    o.pid_ = -1;
+  }
+  return *this;
+}
+
+static int decode(int st) {
+  if (WIFEXITED(st)) return WEXITSTATUS(st);
+  if (WIFSIGNALED(st)) return 128 + WTERMSIG(st);
+  return -1;
+}
+
+bool Child::running() {
+  if (pid_ <= 0 || reaped_) return false;
+  int st = 0;
+  const pid_t r = waitpid(pid_, &st, WNOHANG);
+  if (r == pid_) {
+    reaped_ = true;
+    status_ = decode(st);
+    return false;
+  }
+  return true;
+}
+
+int Child::wait_for(std::chrono::milliseconds timeout) {
+  if (pid_ <= 0) return -1;
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    if (!running()) return status_;
+    if (std::chrono::steady_clock::now() >= end) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+int Child::stop(std::chrono::milliseconds grace) {
+  if (pid_ <= 0) return -1;
+  if (!running()) return status_;
+  kill(-pid_, SIGTERM);
+  kill(pid_, SIGTERM);
+  if (wait_for(grace) >= 0) return status_;
+  kill(-pid_, SIGKILL);
+  kill(pid_, SIGKILL);
+  int st = 0;
+  waitpid(pid_, &st, 0);
+  reaped_ = true;
+  status_ = decode(st);
+  return status_;
+}
+
+std::string self_dir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = '\0';
+  std::string p(buf);
+  return p.substr(0, p.find_last_of('/'));
+}
+
+double mono_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+std::vector<pid_t> children_named(pid_t parent, const std::string& name) {
+  std::vector<pid_t> out;
+  DIR* d = opendir("/proc");
+  if (!d) return out;
+  while (dirent* e = readdir(d)) {
+    char* end = nullptr;
+    const long pid = std::strtol(e->d_name, &end, 10);
+    if (*end != '\0' || pid <= 0) continue;
+    std::ifstream f(std::string("/proc/") + e->d_name + "/stat");
+    std::string line;
+    if (!std::getline(f, line)) continue;
+    // pid (comm) state ppid ...: comm may contain spaces, so split at the last ')'.
+    const auto lp = line.find('('), rp = line.rfind(')');
+    if (lp == std::string::npos || rp == std::string::npos) continue;
+    const std::string comm = line.substr(lp + 1, rp - lp - 1);
+    std::istringstream rest(line.substr(rp + 2));
+    char state = 0;
+    long ppid = 0;
+    rest >> state >> ppid;
+    // /proc comm is truncated to 15 characters.
+    if (ppid == parent && comm == name.substr(0, 15)) out.push_back(static_cast<pid_t>(pid));
+  }
+  closedir(d);
+  return out;
+}
+
+static long kb_line(const std::string& path, const std::string& key) {
+  std::ifstream f(path);
+  std::string line;
+  const std::string k = key + ":";
+  while (std::getline(f, line)) {
+    if (line.rfind(k, 0) == 0) return std::strtol(line.c_str() + k.size(), nullptr, 10);
+  }
+  return -1;
+}
+
+long vm_rss_kb(pid_t pid) { return kb_line("/proc/" + std::to_string(pid) + "/status", "VmRSS"); }
+long status_kb(pid_t pid, const std::string& key) { return kb_line("/proc/" + std::to_string(pid) + "/status", key); }
+long pss_kb(pid_t pid) { return kb_line("/proc/" + std::to_string(pid) + "/smaps_rollup", "Pss"); }
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+bool make_dirs(const std::string& path) {
+  std::string cur;
+  for (std::size_t i = 0; i <= path.size(); ++i) {
+    if (i == path.size() || path[i] == '/') {
+      if (!cur.empty() && mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST) return false;
+    }
+    if (i < path.size()) cur += path[i];
+  }
+  return true;
+}
+
+}  // namespace kairos::bench

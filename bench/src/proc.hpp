@@ -1,0 +1,54 @@
+// Bounded child processes for the benchmark driver: spawn with stdout/stderr
+// to a file, wait with a deadline, SIGTERM then SIGKILL the process group on
+// timeout or destruction (no orphans).
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace kairos::bench {
+
+class Child {
+ public:
+  Child() = default;
+  // argv[0] is the executable path. `log` receives stdout and stderr ("" = /dev/null).
+  Child(const std::vector<std::string>& argv, const std::string& log, const std::vector<std::string>& env = {});
+  ~Child();
+  Child(Child&& o) noexcept;
+  Child& operator=(Child&& o) noexcept;
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  pid_t pid() const { return pid_; }
+  bool running();
+  // Exit code (128+signal when killed by a signal), or -1 on timeout (still running).
+  int wait_for(std::chrono::milliseconds timeout);
+  // SIGTERM, then SIGKILL after `grace`; returns the exit code.
+  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(2000));
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = -1;
+  bool reaped_ = false;
+};
+
+// Directory of the running executable (/proc/self/exe).
+std::string self_dir();
+// CLOCK_MONOTONIC [s].
+double mono_s();
+// Child pids (direct) of `parent` whose /proc/<pid>/comm equals `name`.
+std::vector<pid_t> children_named(pid_t parent, const std::string& name);
+// VmRSS of a process [kB], -1 when gone.
+long vm_rss_kb(pid_t pid);
+// A "Key:" line of /proc/<pid>/status (e.g. "RssAnon") [kB], -1 when gone.
+long status_kb(pid_t pid, const std::string& key);
+// Pss of /proc/<pid>/smaps_rollup [kB] (shared pages divided among their users), -1 when gone.
+long pss_kb(pid_t pid);
+// Whole file as a string ("" when missing).
+std::string slurp(const std::string& path);
+bool make_dirs(const std::string& path);
+
+}  // namespace kairos::bench

@@ -1,0 +1,33 @@
+# Smoke runs of kairos-bench (a few seconds each): they check that every
+# benchmark runs and writes valid JSON with the required keys; no timing
+# assertions (the figures belong to `kairos-bench` runs on a quiet machine).
+# Label: bench.
+# bench/ is added after tests/ by the root CMakeLists: test for its sources and
+# option here, the targets are resolved at generate time ($<TARGET_FILE:...>).
+if(NOT KAIROS_BUILD_BENCH OR NOT EXISTS ${PROJECT_SOURCE_DIR}/bench/src/kairos_bench.cpp
+   OR NOT TARGET kairos-sim OR NOT TARGET kairos-agent OR NOT TARGET kairos-planner OR NOT TARGET kairos)
+  return()
+endif()
+if(EXISTS /usr/bin/python3)
+  set(_py /usr/bin/python3)
+else()
+  find_program(_py NAMES python3 REQUIRED)
+endif()
+set(_check ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.py)
+set(_out ${CMAKE_CURRENT_BINARY_DIR}/out)
+set(_vendors)
+if(TARGET kairos_cyclone_types)
+  list(APPEND _vendors cyclone)
+endif()
+if(TARGET kairos_fastdds_types)
+  list(APPEND _vendors fastdds)
+endif()
+foreach(v ${_vendors})
+  add_test(NAME bench.latency.${v}
+    COMMAND ${_py} ${_check} $<TARGET_FILE:kairos-bench> ${_out}/latency-${v} latency
+            --dds ${v} --samples 300 --rounds 2 --warmup 50 --ddsperf-s 2 --timeout-s 60)
+  add_test(NAME bench.scale.${v}
+    COMMAND ${_py} ${_check} $<TARGET_FILE:kairos-bench> ${_out}/scale-${v} scale
+            --dds ${v} --agents 1,2 --mode lockstep --point-timeout-s 120)
+  set_tests_properties(bench.latency.${v} bench.scale.${v} PROPERTIES LABELS bench TIMEOUT 300)
+endforeach()
