@@ -175,8 +175,8 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
     sup.poll();
     if (stop.load()) {
       sup.stop_all(std::chrono::milliseconds(1500));
+      // No plot here: Ctrl-C means stop now; `/usr/bin/python3 tools/plot_run.py DIR` renders it later.
       std::fprintf(stderr, "kairos: interrupted; every process stopped, data so far kept in %s\n", o.out_dir.c_str());
-      if (sim != SIZE_MAX) render_plot(o.out_dir);
       return kExitInterrupted;
     }
     if (std::chrono::steady_clock::now() > deadline) {

@@ -282,14 +282,20 @@ void SimNode::run_lockstep(std::vector<core::Command>& commands, std::string& ex
   std::vector<core::VehicleState> truth(n_);
   std::vector<char> resend(n_, 0);
   std::vector<std::size_t> pending;
+  std::vector<core::VehicleState> measured_k, measured_rec;
+  std::int64_t t_pub_next = 0;
   for (std::uint64_t k = 0; k <= steps_; ++k) {
     if (stop_.load()) {
       exit_reason = "interrupted";
       return;
     }
-    const auto& measured = world_->measure();
-    const std::int64_t t_pub = dds::monotonic_ns();
-    publish_states(k, measured, live_);
+    if (k == 0) {
+      measured_k = world_->measure();
+      t_pub_next = dds::monotonic_ns();
+      publish_states(0, measured_k, live_);
+    }
+    const auto& measured = measured_k;
+    const std::int64_t t_pub = t_pub_next;
     std::int64_t next_resend = t_pub + kResendNs;
     {
       std::unique_lock<std::mutex> l(mu_);
@@ -338,9 +344,15 @@ void SimNode::run_lockstep(std::vector<core::Command>& commands, std::string& ex
     }
     for (std::size_t i = 0; i < n_; ++i) truth[i] = world_->truth(i);
     check_nonfinite(k, commands);
-    recorder_->record(k, truth, measured, commands);
     if (k % 20 == 0 || k == k_tb_ || k == steps_) publish_swarm(k, truth);
-    if (k < steps_) world_->step(commands);
+    measured_rec.swap(measured_k);  // step k's measurement, recorded below
+    if (k < steps_) {
+      world_->step(commands);
+      measured_k = world_->measure();
+      t_pub_next = dds::monotonic_ns();
+      publish_states(k + 1, measured_k, live_);  // the agents compute k+1 while we record k
+    }
+    recorder_->record(k, truth, measured_rec, commands);
   }
 }
 
@@ -359,6 +371,7 @@ void SimNode::run_realtime(std::vector<core::Command>& commands, std::string& ex
   world_->measure();
   publish_states(0, world_->measured(), live_);
   std::vector<std::int64_t> last_new_ns(n_, t0);
+  std::vector<core::VehicleState> rec_measured;
   std::vector<std::uint64_t> last_seen_step(n_, ~0ull);
   for (std::uint64_t k = 0; k <= steps_; ++k) {
     // Integration time of step k -> k+1: the end of tick k.
@@ -436,13 +449,14 @@ void SimNode::run_realtime(std::vector<core::Command>& commands, std::string& ex
     }
     for (std::size_t i = 0; i < n_; ++i) truth[i] = world_->truth(i);
     check_nonfinite(k, commands);
-    recorder_->record(k, truth, world_->measured(), commands);
-    if (k % 20 == 0 || k == k_tb_ || k == steps_) publish_swarm(k, truth);
+    rec_measured = world_->measured();  // step k's measurement, recorded after state k+1 is out
     if (k < steps_) {
       world_->step(commands);
       world_->measure();
-      publish_states(k + 1, world_->measured(), live_);
+      publish_states(k + 1, world_->measured(), live_);  // first: the agents' 1-period budget starts here
     }
+    if (k % 20 == 0 || k == k_tb_ || k == steps_) publish_swarm(k, truth);
+    recorder_->record(k, truth, rec_measured, commands);
   }
 }
 
