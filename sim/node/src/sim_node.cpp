@@ -22,7 +22,12 @@ using namespace std::chrono_literals;
 namespace {
 constexpr std::size_t kAgeBins = 64;            // realtime command age histogram: 0..62, 63 = ">= 63"
 constexpr std::size_t kRttBinsUs = 20000;       // 1 us bins up to 20 ms, last = overflow
-constexpr std::int64_t kDeathGraceNs = 20'000'000;  // let the live agents answer before blaming the silent ones
+// Before blaming the silent agents for a liveliness loss, they must stay
+// silent this long (and the alive count must still be short). On a starved
+// host a live agent's 400 ms lease can lapse and come back; 300 ms of silence
+// on top keeps such an agent flying, while a dead one is still named within
+// ~0.7 s of its death (lease + grace).
+constexpr std::int64_t kDeathGraceNs = 300'000'000;
 constexpr std::int64_t kResendNs = 100'000'000;      // lockstep: re-send an unanswered state after this
 const char* kReasonDied = "agent process died (liveliness lost)";
 
