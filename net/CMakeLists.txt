@@ -3,6 +3,7 @@
 # network-namespace harness in tests/distributed.
 add_library(kairos_netem_core STATIC src/netem.cpp)
 target_include_directories(kairos_netem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kairos_netem_core PUBLIC kairos_core)
 kairos_warnings(kairos_netem_core)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

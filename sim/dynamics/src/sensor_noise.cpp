@@ -8,14 +8,6 @@ namespace kairos::dynamics {
 
 namespace {
 
-std::uint64_t splitmix64(std::uint64_t& x) {
-  std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
 // Ziggurat tables for 128 layers: x[i] are the layer edges, r[i] = x[i+1]/x[i].
 constexpr int kLayers = 128;
 constexpr double kR = 3.442619855899;         // start of the tail
@@ -42,21 +34,7 @@ const Tables& tables() {
 
 }  // namespace
 
-NormalRng::NormalRng(std::uint64_t seed) {
-  for (auto& s : s_) s = splitmix64(seed);
-}
-
-std::uint64_t NormalRng::next() {  // xoshiro256** (Blackman & Vigna)
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
+NormalRng::NormalRng(std::uint64_t seed) : gen_(seed) {}
 
 double NormalRng::uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }
 

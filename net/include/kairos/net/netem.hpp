@@ -16,21 +16,23 @@
 #include <utility>
 #include <vector>
 
+#include "kairos/core/random.hpp"
+
 namespace kairos::net {
 
-// xoshiro256** seeded by splitmix64: fast, and the same sequence on every
-// platform and standard library (std:: distributions are not portable).
+// Seeded random numbers for loss and jitter (core::Xoshiro256: the same
+// sequence on every platform and standard library).
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed = 1);
-  std::uint64_t next();
+  explicit Rng(std::uint64_t seed = 1) : gen_(seed) {}
+  std::uint64_t next() { return gen_.next(); }
   // Uniform in [0, 1) with 53 random bits.
   double uniform();
   // Uniform integer in [-span, +span] (span >= 0).
   std::int64_t symmetric(std::int64_t span);
 
  private:
-  std::uint64_t s_[4];
+  core::Xoshiro256 gen_;
 };
 
 // Token bucket shaper, FIFO: reserve() returns the earliest time >= now at

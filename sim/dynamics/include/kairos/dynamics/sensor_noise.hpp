@@ -3,6 +3,7 @@
 
 #include <cstdint>
 
+#include "kairos/core/random.hpp"
 #include "kairos/core/state.hpp"
 
 namespace kairos::dynamics {
@@ -29,10 +30,10 @@ class NormalRng {
   explicit NormalRng(std::uint64_t seed = 1);
   double normal();
   double uniform();  ///< in (0, 1)
-  std::uint64_t next();
+  std::uint64_t next() { return gen_.next(); }
 
  private:
-  std::uint64_t s_[4];
+  core::Xoshiro256 gen_;
 };
 
 /// One generator per vehicle, seeded from (run seed, vehicle id), so the
