@@ -54,7 +54,7 @@ endif()
 # Probe writer in one namespace, reader in another: every vendor pair, with
 # and without a relay (5 ms one-way, 1 % loss each way).
 if(TARGET kairos-dds-probe)
-  set(_domain 80)
+  set(_domain 180)  # 180..: disjoint from the dds (10-45), interop (60-79), system (100-119) and launcher (150-169) tests
   foreach(w ${_vendors})
     foreach(r ${_vendors})
       foreach(mode direct impaired)
@@ -72,7 +72,7 @@ if(TARGET kairos AND TARGET kairos-sim AND TARGET kairos-planner AND TARGET kair
   if(_nv EQUAL 2)
     list(APPEND _specs mixed)
   endif()
-  set(_domain 100)
+  set(_domain 188)
   foreach(v ${_specs})
     kairos_dist_test(catch.${v} 240 catch ${v} ${_domain})
     math(EXPR _domain "${_domain} + 1")
@@ -84,6 +84,6 @@ if(TARGET kairos AND TARGET kairos-sim AND TARGET kairos-planner AND TARGET kair
   math(EXPR _domain "${_domain} + 1")
   kairos_dist_test(n8.${_first} 300 n8 ${_first} ${_domain})
   if(_nv EQUAL 2)
-    kairos_dist_test(subnets 240 subnets 61)
+    kairos_dist_test(subnets 240 subnets 196)
   endif()
 endif()
