@@ -57,7 +57,9 @@ struct Args {
   std::uint32_t keys = 1;
   int wait_matched = 1;
   int period_us = 0;
-  int linger_ms = 300;
+  // A late Cyclone reader may learn of a Fast DDS writer only at its next SPDP
+  // announcement (1 s): stay long enough for reliable repair to reach it.
+  int linger_ms = 1500;
   int peers = 2;
   bool expect_all = false;
 };
