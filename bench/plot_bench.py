@@ -3,6 +3,7 @@
 
   plot_bench.py latency DIR   DIR/latency_samples.csv -> DIR/latency_cdf.png
   plot_bench.py scale DIR     DIR/scale.json          -> DIR/scale.png
+  plot_bench.py network DIR   DIR/network.json        -> DIR/network.png
 """
 import csv
 import json
@@ -89,7 +90,52 @@ def scale(d):
     fig.savefig(d + "/scale.png", dpi=100)
 
 
+def network(d):
+    with open(d + "/network.json") as f:
+        doc = json.load(f)
+    pts = [p for p in doc["points"] if "run_dir" in p]
+    if not pts:
+        return
+    tol_mm = 1e3 * doc.get("tolerance_m", 0.01)
+    ceiling = 1e4  # [mm] where diverged runs are drawn
+    colors = {"cyclone": "tab:blue", "fastdds": "tab:orange", "mixed": "tab:green"}
+    styles = ["o-", "s--", "^:", "d-."]
+    losses = sorted({p["loss_pct"] for p in pts})
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.8))
+    for ax, key, label in ((axs[0], "arrival_error_max_m", "max over vehicles of e(t_b) [mm]"),
+                           (axs[1], "rms_error_after_tb_max_m", "max over vehicles of RMS error after t_b (on the circle) [mm]")):
+        for spec in sorted({p["dds"] for p in pts}):
+            for i, loss in enumerate(losses):
+                sel = sorted((p for p in pts if p["dds"] == spec and p["loss_pct"] == loss), key=lambda p: p["delay_ms"])
+                if not sel:
+                    continue
+                xs = [p["delay_ms"] for p in sel]
+                ys = [1e3 * p[key] if p.get(key) is not None and not p.get("diverged") else ceiling for p in sel]
+                ax.plot(xs, ys, styles[i % len(styles)], color=colors.get(spec, "k"), ms=4,
+                        label="%s, loss %g %%" % (spec, loss))
+                bad = [(x, y) for x, y, p in zip(xs, ys, sel) if p.get("diverged")]
+                if bad:
+                    ax.plot([b[0] for b in bad], [b[1] for b in bad], "x", color="red", ms=8)
+        ax.axhline(ceiling, color="red", lw=0.5, alpha=0.4)
+        ax.text(0.02, ceiling * 0.55, "diverged (x)", color="red", fontsize=8, transform=ax.get_yaxis_transform())
+        ax.set_xscale("symlog", linthresh=1.0)
+        ax.set_yscale("log")
+        ax.set_xlabel("one-way delay on the sim's link [ms] (symlog)")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+    axs[0].axhline(tol_mm, color="k", ls=":", label="%g mm" % tol_mm)
+    axs[0].legend(fontsize=7, loc="upper left")
+    tol = doc.get("tolerated_delay_ms", {})
+    summary = "; ".join("%s: %s" % (spec, ", ".join("%s %%: %s ms" % (l, "-" if v is None else "%g" % v)
+                                                      for l, v in sorted(by.items(), key=lambda kv: float(kv[0]))))
+                        for spec, by in sorted(tol.items()))
+    fig.suptitle("prescribed-time catch in real time under network delay and loss (t_b = %g s)\n"
+                 "delay tolerated for e(t_b) <= %g mm, by loss: %s" % (doc.get("t_b_s", 0), tol_mm, summary), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(d + "/network.png", dpi=100)
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] not in ("latency", "scale"):
+    if len(sys.argv) != 3 or sys.argv[1] not in ("latency", "scale", "network"):
         sys.exit(__doc__)
-    {"latency": latency, "scale": scale}[sys.argv[1]](sys.argv[2])
+    {"latency": latency, "scale": scale, "network": network}[sys.argv[1]](sys.argv[2])

@@ -15,8 +15,13 @@
 //     --no-plot --out DIR/N`, sampling VmRSS of the kairos-agent processes.
 //     Writes DIR/scale.json and DIR/scale.png.
 //
+//   kairos-bench network [--dds cyclone,fastdds] [--delays-ms 0,1,2,5,10,20,50] [--loss-pct 0,1,5] [--out DIR]
+//     The realtime catch over network namespaces with delay and loss on the
+//     sim's link (network.cpp; root). Writes DIR/network.json, DIR/network.png.
+//
 // Exit codes: 0 ok, 1 a run failed its criteria (figures still written),
-// 2 a benchmark could not run, 3 usage.
+// 2 a benchmark could not run, 3 usage, 4 network: skipped (no root or no
+// network namespaces; one line says which), 130 interrupted.
 #include <signal.h>
 #include <unistd.h>
 
@@ -34,6 +39,7 @@
 #include <thread>
 #include <vector>
 
+#include "network.hpp"
 #include "proc.hpp"
 
 #ifndef KAIROS_SOURCE_DIR
@@ -49,21 +55,17 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
-bool file_exists(const std::string& p) { return access(p.c_str(), F_OK) == 0; }
-bool executable(const std::string& p) { return access(p.c_str(), X_OK) == 0; }
+using kb::absolute;
+using kb::executable;
+using kb::file_exists;
+using kb::plot;
+using kb::tail_of;
 
 std::string default_scenario() {
   const std::vector<std::string> candidates{"scenarios/catch.yaml", std::string(KAIROS_SOURCE_DIR) + "/scenarios/catch.yaml"};
   for (const std::string& p : candidates)
     if (file_exists(p)) return p;
   return "scenarios/catch.yaml";
-}
-
-std::string absolute(const std::string& p) {
-  if (!p.empty() && p[0] == '/') return p;
-  char cwd[4096];
-  if (!getcwd(cwd, sizeof cwd)) return p;
-  return std::string(cwd) + "/" + p;
 }
 
 // Domain ids outside the conformance (10..49) and interop ranges, random per
@@ -108,26 +110,6 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   std::string item;
   while (std::getline(ss, item, ',')) out.push_back(item);
   return out;
-}
-
-std::string tail_of(const std::string& path, std::size_t lines = 6) {
-  std::ifstream f(path);
-  std::vector<std::string> all;
-  std::string l;
-  while (std::getline(f, l)) all.push_back(l);
-  std::string out;
-  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) out += "    " + all[i] + "\n";
-  return out;
-}
-
-// Runs /usr/bin/python3 bench/plot_bench.py KIND DIR (Debian's interpreter sees matplotlib).
-void plot(const std::string& kind, const std::string& dir) {
-  std::string script = kb::self_dir() + "/plot_bench.py";
-  if (!file_exists(script)) script = std::string(KAIROS_SOURCE_DIR) + "/bench/plot_bench.py";
-  const std::string py = file_exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  kb::Child c({py, script, kind, dir}, dir + "/plot.log");
-  const int rc = c.wait_for(120s);
-  if (rc != 0) std::fprintf(stderr, "kairos-bench: plotting failed (rc %d), see %s/plot.log\n", rc, dir.c_str());
 }
 
 // ============================================================== latency ====
@@ -728,6 +710,21 @@ int main(int argc, char** argv) {
   sc->add_flag("--raw", so.raw, "lockstep: after each N also run the bare lockstep prototype (vendor API, N pong processes)");
   sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 300)")
       ->check(CLI::PositiveNumber);
+  kb::NetworkOptions no;
+  CLI::App* net = app.add_subcommand(
+      "network", "realtime catch over network namespaces under one-way delay x loss on the sim's link (root)");
+  net->add_option("--dds", no.dds, "comma-separated vendor specs: cyclone, fastdds, mixed (default cyclone,fastdds)");
+  net->add_option("--delays-ms", no.delays_ms, "one-way delays [ms] (default 0,1,2,5,10,20,50)");
+  net->add_option("--loss-pct", no.loss_pct, "loss in each direction [%] (default 0,1,5)");
+  net->add_option("--refine", no.refine, "bisection points locating the tolerated delay, per vendor and loss (default 2)")
+      ->check(CLI::Range(0, 10));
+  net->add_option("--tolerance-m", no.tolerance_m, "e(t_b) bound defining the tolerated delay [m] (default 0.01)")
+      ->check(CLI::PositiveNumber);
+  net->add_option("--scenario", no.scenario, "scenario (default scenarios/catch.yaml)");
+  net->add_option("--out", no.out, "output directory (default bench-out/network)");
+  net->add_option("--point-timeout-s", no.point_timeout_s, "bound on each point [s] (default scenario duration + 90)")
+      ->check(CLI::PositiveNumber);
+  net->add_option("--seed", no.seed, "relay loss seed base (default 1)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -741,6 +738,7 @@ int main(int argc, char** argv) {
   signal(SIGPIPE, SIG_IGN);
   try {
     if (lat->parsed()) return cmd_latency(lo);
+    if (net->parsed()) return kb::cmd_network(no, g_stop);
     return cmd_scale(so);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos-bench: error: %s\n", e.what());

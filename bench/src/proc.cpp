@@ -17,6 +17,10 @@
 #include <stdexcept>
 #include <thread>
 
+#ifndef KAIROS_SOURCE_DIR
+#define KAIROS_SOURCE_DIR "."
+#endif
+
 namespace kairos::bench {
 
 Child::Child(const std::vector<std::string>& argv, const std::string& log, const std::vector<std::string>& env) {
@@ -173,6 +177,35 @@ bool make_dirs(const std::string& path) {
     if (i < path.size()) cur += path[i];
   }
   return true;
+}
+
+bool file_exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
+bool executable(const std::string& path) { return access(path.c_str(), X_OK) == 0; }
+
+std::string absolute(const std::string& p) {
+  if (!p.empty() && p[0] == '/') return p;
+  char cwd[4096];
+  if (!getcwd(cwd, sizeof cwd)) return p;
+  return std::string(cwd) + "/" + p;
+}
+
+std::string tail_of(const std::string& path, std::size_t lines) {
+  std::ifstream f(path);
+  std::vector<std::string> all;
+  std::string l;
+  while (std::getline(f, l)) all.push_back(l);
+  std::string out;
+  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) out += "    " + all[i] + "\n";
+  return out;
+}
+
+void plot(const std::string& kind, const std::string& dir) {
+  std::string script = self_dir() + "/plot_bench.py";
+  if (!file_exists(script)) script = std::string(KAIROS_SOURCE_DIR) + "/bench/plot_bench.py";
+  const std::string py = file_exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  Child c({py, script, kind, dir}, dir + "/plot.log");
+  const int rc = c.wait_for(std::chrono::seconds(120));
+  if (rc != 0) std::fprintf(stderr, "kairos-bench: plotting failed (rc %d), see %s/plot.log\n", rc, dir.c_str());
 }
 
 }  // namespace kairos::bench

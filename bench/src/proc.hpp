@@ -50,5 +50,14 @@ long pss_kb(pid_t pid);
 // Whole file as a string ("" when missing).
 std::string slurp(const std::string& path);
 bool make_dirs(const std::string& path);
+bool file_exists(const std::string& path);
+bool executable(const std::string& path);
+// `p` made absolute against the current directory.
+std::string absolute(const std::string& p);
+// The last `lines` lines of a file, indented (for error messages).
+std::string tail_of(const std::string& path, std::size_t lines = 6);
+// Runs /usr/bin/python3 plot_bench.py KIND DIR (Debian's interpreter sees
+// matplotlib); a failure is reported on stderr, never fatal.
+void plot(const std::string& kind, const std::string& dir);
 
 }  // namespace kairos::bench

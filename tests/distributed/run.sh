@@ -13,6 +13,8 @@
 #                               byte-identical trajectory to the in-process run
 #   n8 VENDORS                  8 agents spread over 4 namespaces
 #   subnets                     two hosts on two subnets behind a router: discovery needs peer lists
+#   netpoint VENDORS D L SEED [SCENARIO]
+#                               realtime catch, the sim's link at D ms one-way / L % loss (kairos-bench network)
 #   check-clean                 no kairos namespaces, relays or processes left (fixture cleanup)
 # VENDORS: cyclone | fastdds | mixed (sim cyclone, planner fastdds, agent 0 fastdds, agent 1 cyclone)
 #
@@ -445,6 +447,31 @@ case_subnets() {
 }
 
 # ---------------------------------------------------------------------------
+# One point of the latency-tolerance study (kairos-bench network): the catch in
+# real time over 4 namespaces (sim | planner | agent 0 | agent 1), the sim's
+# link through kairos-netem with DELAY_MS one-way and LOSS_PCT loss in each
+# direction, so every state reaches each agent DELAY_MS late and every command
+# reaches the sim DELAY_MS late (the loop delay is 2 x DELAY_MS on top of the
+# 1 ms step). The flight's own criteria may fail (that is the measurement):
+# exit 0 whenever the sim wrote metrics.json, printed as `netpoint: run_dir=DIR`.
+#   netpoint VENDORS DELAY_MS LOSS_PCT SEED [SCENARIO]
+case_netpoint() {
+  local spec=$1 delay=$2 loss=$3 seed=$4 scenario=${5:-$KN_SRC/scenarios/catch.yaml}
+  need_bin kairos kairos-sim kairos-planner kairos-agent kairos-netem
+  vendors "$spec" 2
+  kn_hub_up
+  kn_host_add planner 2
+  kn_host_add a0 3
+  kn_host_add a1 4
+  kn_host_add sim 1 --delay "${delay}ms" --loss "${loss}%" --seed "$seed"
+  dist_run rt "$scenario" 7 sim:sim planner:planner a0:agents=0 a1:agents=1 -- --mode realtime || true
+  echo "netpoint $spec delay ${delay} ms loss ${loss} %: wall $RUN_WALL s"
+  kn_relay_stop sim | sed 's/^/  relay sim: /'
+  [ -s "$RUN_DIR/metrics.json" ] || kn_die "the sim wrote no metrics.json (logs in $KN_WORK)"
+  echo "netpoint: run_dir=$RUN_DIR"
+}
+
+# ---------------------------------------------------------------------------
 case_check_clean() {
   local fail=0 ns p
   # Give the previous test's trap a moment (ctest starts us right after it).
@@ -487,7 +514,7 @@ case $CASE in
   setup)
     [ "$(id -u)" = 0 ] || kn_skip "needs root (network namespaces)"
     case_setup ;;
-  ping | probe | catch | lockstep-impaired | lockstep-plain | n8 | subnets)
+  ping | probe | catch | lockstep-impaired | lockstep-plain | n8 | subnets | netpoint)
     kn_require
     kn_install_traps
     kn_stale_cleanup
