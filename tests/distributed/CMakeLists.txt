@@ -86,4 +86,10 @@ if(TARGET kairos AND TARGET kairos-sim AND TARGET kairos-planner AND TARGET kair
   if(_nv EQUAL 2)
     kairos_dist_test(subnets 240 subnets 196)
   endif()
+  # The README's two-machine procedure across the router, per vendor.
+  set(_domain 197)
+  foreach(v ${_vendors})
+    kairos_dist_test(subnets_run.${v} 240 subnets-run ${v} ${_domain})
+    math(EXPR _domain "${_domain} + 1")
+  endforeach()
 endif()

@@ -13,6 +13,7 @@
 #                               byte-identical trajectory to the in-process run
 #   n8 VENDORS                  8 agents spread over 4 namespaces
 #   subnets                     two hosts on two subnets behind a router: discovery needs peer lists
+#   subnets-run VENDOR          the same two hosts: `kairos run --only sim,planner` | `--only agents=0-1`
 #   netpoint VENDORS D L SEED [SCENARIO]
 #                               realtime catch, the sim's link at D ms one-way / L % loss (kairos-bench network)
 #   check-clean                 no kairos namespaces, relays or processes left (fixture cleanup)
@@ -367,12 +368,11 @@ case_n8() {
 # peer lists -- exactly what the README's multi-machine section prescribes.
 #   1. probe across the router without peers: no match (timeout, exit 4)
 #   2. with peers: cyclone->cyclone, fastdds->fastdds, cyclone->fastdds, fastdds->cyclone
-#   3. the two-machine procedure: `kairos run --only sim,planner` on host A,
-#      `kairos run --only agents=0-1` on host B, same --domain, with peers.
+#   (3. the two-machine procedure with `kairos run`: case subnets-run)
 cyclone_peers_uri() {  # PEER_IP...
   local p peers=""
   for p in "$@"; do peers+="<Peer address=\"$p\"/>"; done
-  echo "<CycloneDDS><Domain Id=\"any\"><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers>$peers</Peers><SPDPInterval>1s</SPDPInterval></Discovery></Domain></CycloneDDS>"
+  echo "<CycloneDDS><Domain Id=\"any\"><General><AllowMulticast>spdp</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers>$peers</Peers><SPDPInterval>1s</SPDPInterval></Discovery></Domain></CycloneDDS>"
 }
 fastdds_peers_xml() {  # FILE PEER_IP...
   local f=$1 p
@@ -388,17 +388,15 @@ fastdds_peers_xml() {  # FILE PEER_IP...
     echo '</profiles>'
   } >"$f"
 }
-case_subnets() {
-  local domain=${1:-61}
-  need_bin kairos-dds-probe kairos kairos-sim kairos-planner kairos-agent
+# Hosts A (10.231.7.1/25) and B (.129/25) behind router rt; sets the peer
+# configuration files and env_for HOST VENDOR.
+subnet_hosts() {
   kn_hub_up
   kn_bridge_add br1
   kn_router_add rt 126 254 25
   KN_PLEN=25 KN_GW=$(kn_ip 126) KN_BRIDGE=br0 kn_host_add hosta 1
   KN_PLEN=25 KN_GW=$(kn_ip 254) KN_BRIDGE=br1 kn_host_add hostb 129
-  local a b fail=0 rc
-  a=$(kn_ip 1) b=$(kn_ip 129)
-  local uri_a uri_b
+  a=$(kn_ip 1) b=$(kn_ip 129)  # globals: env_for and the callers use them
   uri_a=$(cyclone_peers_uri "$b") uri_b=$(cyclone_peers_uri "$a")
   # Fast DDS: own host (localhost, other participants of this machine) + the remote machine.
   fastdds_peers_xml "$KN_WORK/fastdds-hosta.xml" 127.0.0.1 "$b"
@@ -411,6 +409,12 @@ case_subnets() {
       hostb-fastdds) echo "FASTRTPS_DEFAULT_PROFILES_FILE=$KN_WORK/fastdds-hostb.xml" ;;
     esac
   }
+}
+case_subnets() {
+  local domain=${1:-61}
+  need_bin kairos-dds-probe kairos kairos-sim kairos-planner kairos-agent
+  subnet_hosts
+  local fail=0 rc
   probe_pair() {  # TAG WRITER_VENDOR READER_VENDOR PEERS(0|1) TIMEOUT_MS
     local tag=$1 wv=$2 rv=$3 peers=$4 t=$5 ew=() er=() rc_r=0 rc_w=0
     if [ "$peers" = 1 ]; then ew=("$(env_for hosta "$wv")") er=("$(env_for hostb "$rv")"); fi
@@ -437,11 +441,38 @@ case_subnets() {
   rc=$(probe_pair peers-env fastdds fastdds env 20000)
   echo "subnets, KAIROS_FASTDDS_PEERS, fastdds->fastdds: reader/writer exit $rc, $(grep -h first_sample_ms "$KN_LOGDIR/peers-env-r.log" | head -1)"
   [ "$rc" = "0 0" ] || fail=1
-  # Not checked here: the full two-host `kairos run --only` procedure across
-  # the router (sim + planner on host A, both agents on host B) did not
-  # discover completely with these peer lists (2 participants per host:
-  # agents got no plan within 60 s); the same procedure on one subnet is
-  # checked by the catch.* cases.
+  # The full two-host `kairos run --only` procedure: case subnets-run.
+  [ $fail = 0 ] || exit 1
+  echo "PASS"
+}
+
+# The two-machine procedure of the README across the router of case_subnets:
+# `kairos run --only sim,planner` on host A, `--only agents=0-1` on host B,
+# same --domain, discovery by peer lists only.
+#   subnets-run VENDOR DOMAIN
+case_subnets_run() {
+  local v=$1 domain=${2:-62}
+  need_bin kairos kairos-sim kairos-planner kairos-agent
+  subnet_hosts
+  local scenario="$KN_SRC/scenarios/catch.yaml" rc_a=0 rc_b=0
+  local ea eb
+  ea=$(env_for hosta "$v") eb=$(env_for hostb "$v")
+  kn_spawn two-a "$(kn_ns hosta)" 200 env "$ea" "$KN_BIN/kairos" run "$scenario" --only sim,planner --domain "$domain" \
+    --dds "$v" --no-plot --out "$KN_WORK/two/hosta"
+  kn_spawn two-b "$(kn_ns hostb)" 200 env "$eb" "$KN_BIN/kairos" run "$scenario" --only agents=0-1 --domain "$domain" \
+    --dds "$v" --no-plot --out "$KN_WORK/two/hostb"
+  kn_wait two-a || rc_a=$?
+  kn_wait two-b || rc_b=$?
+  echo "two hosts on two subnets, $v, peer lists: host A (sim, planner) exit $rc_a, host B (agents 0-1) exit $rc_b"
+  local fail=0
+  if [ $rc_a != 0 ] || [ $rc_b != 0 ]; then
+    fail=1
+    local lg
+    for lg in "$KN_LOGDIR"/two-*.log "$KN_WORK"/two/*/logs/*.log; do
+      [ -f "$lg" ] && { echo "--- $lg"; tail -5 "$lg"; }
+    done
+  fi
+  check_arrival "$KN_WORK/two/hosta" 0.005 2 || fail=1
   [ $fail = 0 ] || exit 1
   echo "PASS"
 }
@@ -514,7 +545,7 @@ case $CASE in
   setup)
     [ "$(id -u)" = 0 ] || kn_skip "needs root (network namespaces)"
     case_setup ;;
-  ping | probe | catch | lockstep-impaired | lockstep-plain | n8 | subnets | netpoint)
+  ping | probe | catch | lockstep-impaired | lockstep-plain | n8 | subnets | subnets-run | netpoint)
     kn_require
     kn_install_traps
     kn_stale_cleanup

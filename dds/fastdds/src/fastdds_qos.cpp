@@ -146,6 +146,9 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
   const auto& lb = lib.wire_protocol().builtin;
   auto& d = b.discovery_config;
   const auto& ld = lb.discovery_config;
+  // Peers from an XML profile or KAIROS_FASTDDS_PEERS mean hosts that
+  // multicast may not reach (other subnets).
+  const bool user_peers = !(b.initialPeersList == lb.initialPeersList) || env("KAIROS_FASTDDS_PEERS") != nullptr;
   if (b.initialPeersList == lb.initialPeersList) {
     // Multicast as by default, plus unicast localhost (and user peers): a peer
     // that does not listen to multicast is reached by the first announcements.
@@ -178,11 +181,14 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
     d.leaseDuration = ms(5000);
     d.leaseDuration_announcementperiod = ms(1000);
   }
-  if (b.avoid_builtin_multicast == lb.avoid_builtin_multicast) {
+  if (b.avoid_builtin_multicast == lb.avoid_builtin_multicast && !user_peers) {
     // Builtin traffic (SEDP, and WLP liveliness assertions every lease/2 for each
     // Status writer) goes out once by multicast instead of once per remote
     // participant by unicast: with N participants on a host that is N-1 times
-    // fewer datagrams. Peers without multicast locators still get unicast.
+    // fewer datagrams. Not with peers: a remote host behind a router advertises
+    // the multicast locator too, and as soon as two of its participants share
+    // it Fast DDS would send them SEDP by multicast, which the router drops
+    // (endpoints of the second participant never match).
     b.avoid_builtin_multicast = false;
   }
   if (d.initial_announcements == ld.initial_announcements) {

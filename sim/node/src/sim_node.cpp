@@ -100,20 +100,22 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop) : o_(std::move(o))
   }
   for (std::size_t i = 0; i < n_; ++i) {
     cmd_r_[i].on_data([this, i] {
-      bool any = false;
+      bool last_answer = false;
       {
         std::lock_guard<std::mutex> l(mu_);
         while (auto c = cmd_r_[i].take_one()) {
           if (c->id != i) continue;
           Slot& sl = slots_[i];
           if (sl.has && c->step < sl.cmd.step) continue;  // keep the newest
+          const bool had_awaited = sl.has && sl.cmd.step == awaited_step_;
           sl.has = true;
           sl.cmd = *c;
           sl.recv_ns = dds::monotonic_ns();
-          any = true;
+          if (!had_awaited && c->step == awaited_step_ && live_[i] && awaited_left_ > 0 && --awaited_left_ == 0)
+            last_answer = true;
         }
       }
-      if (any) cv_.notify_all();
+      if (last_answer) cv_.notify_one();
     });
   }
   status_r_.on_data([this] {
@@ -304,10 +306,12 @@ void SimNode::run_lockstep(std::vector<core::Command>& commands, std::string& ex
     std::int64_t next_resend = t_pub + kResendNs;
     {
       std::unique_lock<std::mutex> l(mu_);
+      awaited_step_ = k;
       for (;;) {
         pending.clear();
         for (std::size_t i = 0; i < n_; ++i)
           if (live_[i] && !(slots_[i].has && slots_[i].cmd.step == k)) pending.push_back(i);
+        awaited_left_ = pending.size();
         if (pending.empty()) break;
         if (stop_.load()) break;
         const std::int64_t now = dds::monotonic_ns();

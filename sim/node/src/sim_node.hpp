@@ -94,6 +94,14 @@ class SimNode {
   std::mutex mu_;
   std::condition_variable cv_;
   std::vector<Slot> slots_;
+  // Lockstep: the step whose commands the loop waits for and how many live
+  // vehicles have not answered it yet. The command listeners wake the loop
+  // once, when the last answer arrives, not once per command (bench/FINDINGS.md
+  // F4); in real time (awaited_step_ = kNoStep) they never wake it: the loop
+  // runs on the clock.
+  static constexpr std::uint64_t kNoStep = ~0ull;
+  std::uint64_t awaited_step_ = kNoStep;
+  std::size_t awaited_left_ = 0;
   std::vector<AgentSeen> agents_;
   int alive_writers_ = 0;            // Status writers alive (liveliness)
   std::int64_t death_event_ns_ = 0;  // when a liveliness loss was last reported
