@@ -119,19 +119,23 @@ def network(d):
         ax.axhline(ceiling, color="red", lw=0.5, alpha=0.4)
         ax.text(0.02, ceiling * 0.55, "diverged (x)", color="red", fontsize=8, transform=ax.get_yaxis_transform())
         ax.set_xscale("symlog", linthresh=1.0)
+        ticks = sorted({p["delay_ms"] for p in pts if float(p["delay_ms"]).is_integer()})  # the grid, not the bisection
+        ax.set_xticks(ticks)
+        ax.set_xticklabels(["%g" % t for t in ticks], fontsize=7)
+        ax.set_xlim(-0.2, max(ticks) * 1.3 if max(ticks) > 0 else 1.0)
         ax.set_yscale("log")
         ax.set_xlabel("one-way delay on the sim's link [ms] (symlog)")
         ax.set_ylabel(label)
         ax.grid(True, which="both", alpha=0.3)
     axs[0].axhline(tol_mm, color="k", ls=":", label="%g mm" % tol_mm)
-    axs[0].legend(fontsize=7, loc="upper left")
+    axs[0].legend(fontsize=7, loc="center left")
     tol = doc.get("tolerated_delay_ms", {})
     summary = "; ".join("%s: %s" % (spec, ", ".join("%s %%: %s ms" % (l, "-" if v is None else "%g" % v)
                                                       for l, v in sorted(by.items(), key=lambda kv: float(kv[0]))))
                         for spec, by in sorted(tol.items()))
     fig.suptitle("prescribed-time catch in real time under network delay and loss (t_b = %g s)\n"
                  "delay tolerated for e(t_b) <= %g mm, by loss: %s" % (doc.get("t_b_s", 0), tol_mm, summary), fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
     fig.savefig(d + "/network.png", dpi=100)
 
 

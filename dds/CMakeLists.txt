@@ -2,8 +2,11 @@
 #   kairos_dds_api      vendor-neutral headers + code (messages, vendor/QoS tables, patterns)
 #   kairos_dds_cyclone  Cyclone DDS backend (dds/cyclone), links kairos_dds_api
 #   kairos_dds_fastdds  Fast DDS backend (dds/fastdds), links kairos_dds_api
-#   kairos_dds          the factory make_participant()/available_vendors(); links every
-#                       backend that was built. Nodes link only kairos_dds.
+#   kairos-dds-<vendor> plugin (MODULE, build/lib/kairos/libkairos-dds-<vendor>.so)
+#                       wrapping that backend; loaded with dlopen on first use
+#   kairos_dds          the factory make_participant()/available_vendors(), which
+#                       loads the plugins. Nodes link only kairos_dds: no process
+#                       maps a middleware it does not use.
 get_filename_component(_kairos_idl ${CMAKE_CURRENT_SOURCE_DIR}/../idl/kairos.idl ABSOLUTE)
 set(KAIROS_IDL_FILE ${_kairos_idl} CACHE INTERNAL "kairos wire contract")
 
@@ -13,7 +16,10 @@ add_library(kairos_dds_api STATIC
   src/pattern.cpp)
 target_include_directories(kairos_dds_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kairos_dds_api PUBLIC Threads::Threads)
+# Linked into the executables and into every plugin (each keeps its own copy).
+set_target_properties(kairos_dds_api PROPERTIES POSITION_INDEPENDENT_CODE ON)
 kairos_warnings(kairos_dds_api)
+set(KAIROS_DDS_PLUGIN_OUTPUT ${CMAKE_BINARY_DIR}/lib/kairos)
 
 find_package(Threads REQUIRED)
 
@@ -35,17 +41,26 @@ if(KAIROS_WITH_FASTDDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fastdds/CMakeLists
 endif()
 
 add_library(kairos_dds STATIC src/factory.cpp)
-target_link_libraries(kairos_dds PUBLIC kairos_dds_api)
+target_link_libraries(kairos_dds PUBLIC kairos_dds_api ${CMAKE_DL_LIBS})
+target_compile_definitions(kairos_dds PRIVATE KAIROS_DDS_PLUGIN_DIR="${KAIROS_DDS_PLUGIN_OUTPUT}")
 kairos_warnings(kairos_dds)
-if(TARGET kairos_dds_cyclone)
-  target_link_libraries(kairos_dds PRIVATE kairos_dds_cyclone)
-  target_compile_definitions(kairos_dds PRIVATE KAIROS_DDS_HAVE_CYCLONE=1)
-endif()
-if(TARGET kairos_dds_fastdds)
-  target_link_libraries(kairos_dds PRIVATE kairos_dds_fastdds)
-  target_compile_definitions(kairos_dds PRIVATE KAIROS_DDS_HAVE_FASTDDS=1)
-endif()
 add_library(kairos::dds ALIAS kairos_dds)
+
+# One plugin per built backend. Symbols of the static archives stay inside the
+# plugin (--exclude-libs): only the two entry points of src/plugin.cpp are
+# exported, so two plugins in one process (mixed runs) never interpose.
+foreach(_v cyclone fastdds)
+  if(TARGET kairos_dds_${_v})
+    set_target_properties(kairos_dds_${_v} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    add_library(kairos-dds-${_v} MODULE src/plugin.cpp)
+    target_compile_definitions(kairos-dds-${_v} PRIVATE KAIROS_DDS_PLUGIN_NS=${_v})
+    target_link_libraries(kairos-dds-${_v} PRIVATE kairos_dds_${_v})
+    target_link_options(kairos-dds-${_v} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+    set_target_properties(kairos-dds-${_v} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KAIROS_DDS_PLUGIN_OUTPUT})
+    kairos_warnings(kairos-dds-${_v})
+    add_dependencies(kairos_dds kairos-dds-${_v})
+  endif()
+endforeach()
 
 # Probe: writer/reader/liveliness/discovery helper for any type and vendor.
 add_executable(kairos-dds-probe src/probe_main.cpp)

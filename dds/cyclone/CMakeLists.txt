@@ -5,6 +5,7 @@ idlc_generate(TARGET kairos_msg_cyclone FILES ${KAIROS_IDL_FILE} DEFAULT_EXTENSI
 # Generated C compiled once, without the C++ warning set.
 add_library(kairos_cyclone_types STATIC)
 target_link_libraries(kairos_cyclone_types PRIVATE kairos_msg_cyclone CycloneDDS::ddsc)
+set_target_properties(kairos_cyclone_types PROPERTIES POSITION_INDEPENDENT_CODE ON)  # in the plugin
 
 add_library(kairos_dds_cyclone STATIC src/cyclone_backend.cpp)
 target_include_directories(kairos_dds_cyclone PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

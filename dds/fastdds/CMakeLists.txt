@@ -35,6 +35,7 @@ add_dependencies(kairos_fastdds_types kairos_fastdds_generate)
 target_include_directories(kairos_fastdds_types PUBLIC ${KAIROS_FASTDDS_GEN_DIR})
 target_compile_options(kairos_fastdds_types PRIVATE -w)
 target_link_libraries(kairos_fastdds_types PUBLIC fastrtps fastcdr)
+set_target_properties(kairos_fastdds_types PROPERTIES POSITION_INDEPENDENT_CODE ON)  # in the plugin
 
 add_library(kairos_dds_fastdds STATIC
   src/fastdds_backend.cpp

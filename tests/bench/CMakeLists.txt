@@ -31,3 +31,15 @@ foreach(v ${_vendors})
             --dds ${v} --agents 1,2 --mode lockstep --point-timeout-s 120)
   set_tests_properties(bench.latency.${v} bench.scale.${v} PROPERTIES LABELS bench TIMEOUT 300)
 endforeach()
+
+# The latency-tolerance study, two short points (catch-short.yaml: t_b = 2 s,
+# 3 s in all) on Cyclone: needs root for the network namespaces (skips
+# otherwise). Serial: a real-time run shares the CPU with nothing else.
+if(TARGET kairos-netem AND TARGET kairos_cyclone_types)
+  add_test(NAME bench.network.cyclone
+    COMMAND ${_py} ${_check} $<TARGET_FILE:kairos-bench> ${_out}/network-cyclone network
+            --dds cyclone --delays-ms 0,2 --loss-pct 1 --refine 0
+            --scenario ${PROJECT_SOURCE_DIR}/tests/distributed/catch-short.yaml)
+  set_tests_properties(bench.network.cyclone PROPERTIES LABELS "bench;distributed" TIMEOUT 300
+    SKIP_RETURN_CODE 77 RUN_SERIAL TRUE RESOURCE_LOCK kairos_netns)
+endif()

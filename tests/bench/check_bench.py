@@ -2,7 +2,9 @@
 """Smoke test of kairos-bench: runs one benchmark briefly and checks that it
 wrote valid JSON with the required keys (no timing assertions).
 
-  check_bench.py KAIROS_BENCH OUT_DIR latency|scale [kairos-bench args...]
+  check_bench.py KAIROS_BENCH OUT_DIR latency|scale|network [kairos-bench args...]
+
+Exit 0 pass, 1 fail, 77 skip (network: kairos-bench exit 4, no root/namespaces).
 """
 import json
 import math
@@ -83,6 +85,44 @@ def main():
             fail("scale.png empty")
         print("ok: " + ", ".join("N=%d rtf %.2f rss %.1f MB" % (p["agents"], p["realtime_factor"], p["rss_mb_per_agent"])
                                  for p in j))
+    elif kind == "network":
+        if r.returncode == 4:
+            print("SKIP: kairos-bench network needs root and network namespaces")
+            sys.exit(77)
+        if r.returncode != 0:
+            fail("kairos-bench network exited %d" % r.returncode)
+        with open(os.path.join(out, "network.json")) as f:
+            j = json.load(f)
+        for k in ("points", "tolerated_delay_ms", "tolerance_m", "t_b_s", "topology"):
+            if k not in j:
+                fail("network.json has no '%s'" % k)
+        pts = j["points"]
+        if not pts:
+            fail("network.json has no points")
+        for p in pts:
+            for k in ("dds", "delay_ms", "loss_pct", "arrival_error_m", "arrival_error_max_m", "rms_error_after_tb_max_m",
+                      "diverged", "within_tolerance", "p99_age_steps", "run_dir"):
+                if k not in p:
+                    fail("point %r has no '%s'" % ((p.get("dds"), p.get("delay_ms"), p.get("loss_pct")), k))
+            if not isinstance(p["diverged"], bool) or not isinstance(p["within_tolerance"], bool):
+                fail("diverged / within_tolerance not booleans")
+            if p["loss_pct"] > 0 and not is_num(p.get("measured_loss_pct_from_sim")):
+                fail("no measured relay loss at %g %%" % p["loss_pct"])
+            if not os.path.isfile(os.path.join(p["run_dir"], "metrics.json")):
+                fail("run directory %s has no metrics.json" % p["run_dir"])
+        # The unimpaired point is an ordinary real-time catch: it must arrive.
+        zero = [p for p in pts if p["delay_ms"] == 0]
+        if not zero or not all(p["within_tolerance"] and not p["diverged"] for p in zero):
+            fail("the 0 ms point did not arrive within %g m: %r" % (j["tolerance_m"], [p["arrival_error_max_m"] for p in zero]))
+        for spec, by_loss in j["tolerated_delay_ms"].items():
+            for loss, d in by_loss.items():
+                if d is not None and not is_num(d):
+                    fail("tolerated_delay_ms[%s][%s] = %r" % (spec, loss, d))
+        if not os.path.getsize(os.path.join(out, "network.png")):
+            fail("network.png empty")
+        print("ok: " + ", ".join("%s %g ms %g %%: e(t_b) %s" % (p["dds"], p["delay_ms"], p["loss_pct"],
+                                 "diverged" if p["diverged"] else "%.2f mm" % (1e3 * p["arrival_error_max_m"]))
+                                 for p in pts) + "; tolerated " + json.dumps(j["tolerated_delay_ms"]))
     else:
         sys.exit(__doc__)
 

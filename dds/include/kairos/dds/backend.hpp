@@ -1,8 +1,8 @@
-// Backend plug-in points. Each backend is a separate static library in its own
-// namespace that defines exactly this factory; the vendor-neutral factory
-// make_participant() (dds/src/factory.cpp, library kairos_dds) calls it when
-// the backend's CMake target exists (compile definitions
-// KAIROS_DDS_HAVE_CYCLONE / KAIROS_DDS_HAVE_FASTDDS).
+// Backend plug-in points. Each backend is a static library in its own
+// namespace that defines exactly this factory, wrapped into a plugin
+// (MODULE library lib/kairos/libkairos-dds-<vendor>.so, dds/src/plugin.cpp)
+// that exports it with C linkage. The vendor-neutral make_participant()
+// (dds/src/factory.cpp) loads the plugin on first use.
 #pragma once
 
 #include <memory>
@@ -17,3 +17,14 @@ std::unique_ptr<Participant> make_participant(int domain_id, const ParticipantOp
 namespace kairos::dds::fastdds {
 std::unique_ptr<Participant> make_participant(int domain_id, const ParticipantOptions& options);
 }  // namespace kairos::dds::fastdds
+
+namespace kairos::dds {
+// The plugin ABI: bump kPluginAbi whenever dds.hpp's Participant interface or
+// the message structs change, so a stale plugin is refused, not crashed into.
+constexpr int kPluginAbi = 1;
+constexpr const char* kPluginPrefix = "libkairos-dds-";
+constexpr const char* kPluginAbiSymbol = "kairos_dds_plugin_abi";
+constexpr const char* kPluginFactorySymbol = "kairos_dds_plugin_make_participant";
+// Returns a new participant (owned by the caller); throws kairos::dds::Error.
+using MakeParticipantFn = Participant* (*)(int domain_id, const ParticipantOptions& options);
+}  // namespace kairos::dds
