@@ -195,6 +195,25 @@ int AgentNode::run() {
     });
   }
   drain_states();  // a state may already be queued
+  // Ready only when this side has matched the sim too. The sim starts when
+  // *its* writer and reader see us; discovery is not symmetric in time, and
+  // with dozens of participants on a loaded host (Fast DDS, N = 64) our reader
+  // could still be unmatched 2 s later, so the sim's first state went unanswered
+  // and every vehicle was declared hung at step 0.
+  {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o_.plan_timeout_s);
+    while (state_r_.matched_count() < 1 || cmd_w_.matched_count() < 1) {
+      if (stop_.load()) return node::kExitInterrupted;
+      if (std::chrono::steady_clock::now() >= deadline) {
+        std::fprintf(stderr,
+                     "kairos-agent: vehicle %u: plan received, but the sim's state/command topics did not match within "
+                     "%.0f s (is kairos-sim running on domain %d with --agents > %u?)\n",
+                     o_.id, o_.plan_timeout_s, o_.domain, o_.id);
+        return node::kExitMiddleware;
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+  }
   publish_status(msg::AgentStatus::kFlying, "ready");
   const std::int64_t ready_ns = dds::monotonic_ns();
 
