@@ -41,5 +41,5 @@ if(TARGET kairos-netem AND TARGET kairos_cyclone_types)
             --dds cyclone --delays-ms 0,2 --loss-pct 1 --refine 0
             --scenario ${PROJECT_SOURCE_DIR}/tests/distributed/catch-short.yaml)
   set_tests_properties(bench.network.cyclone PROPERTIES LABELS "bench;distributed" TIMEOUT 300
-    SKIP_RETURN_CODE 77 RUN_SERIAL TRUE RESOURCE_LOCK kairos_netns)
+    SKIP_RETURN_CODE 77 RUN_SERIAL TRUE RESOURCE_LOCK kairos_netns FIXTURES_REQUIRED kairos_netns)
 endif()
