@@ -307,7 +307,6 @@ void SimNode::run_lockstep(std::vector<core::Command>& commands, std::string& ex
     {
       std::unique_lock<std::mutex> l(mu_);
       awaited_step_ = k;
-      stall_logged_ = false;
       for (;;) {
         pending.clear();
         for (std::size_t i = 0; i < n_; ++i)
@@ -319,33 +318,9 @@ void SimNode::run_lockstep(std::vector<core::Command>& commands, std::string& ex
         attribute_deaths_locked(k, now, t_pub, pending);
         if (pending.empty()) break;
         if (now - t_pub >= timeout_ns) {
-          // Every live agent silent at once while their Status writers are all
-          // alive is the transport stalling (e.g. the discovery storm right
-          // after 64 Fast DDS agents start on 2 cores), not N agents hanging
-          // together: lockstep loses nothing by waiting, so wait up to
-          // kStallFactor step timeouts before declaring them lost.
-          std::size_t live_n = 0;
-          int expected = 0;
-          for (std::size_t i = 0; i < n_; ++i) {
-            live_n += live_[i] ? 1u : 0u;
-            if (!dead_[i] && !(agents_[i].seen && agents_[i].phase == msg::AgentStatus::kDone)) ++expected;
-          }
-          const bool stall = live_n >= 2 && pending.size() == live_n && alive_writers_ >= expected &&
-                             now - t_pub < kStallFactor * timeout_ns;
-          if (!stall) {
-            const std::string reason = "no command for " + std::to_string((now - t_pub) / 1'000'000) + " ms (agent hung)";
-            for (std::size_t i : pending) lose(i, k, reason);
-            break;
-          }
-          if (!stall_logged_) {
-            stall_logged_ = true;
-            ++stalls_;
-            std::fprintf(stderr,
-                         "kairos-sim: [%.3f s] step %llu: no agent has answered for %d ms but all are alive (liveliness): "
-                         "waiting up to %lld ms for the middleware before declaring them lost\n",
-                         node::uptime_s(), static_cast<unsigned long long>(k), o_.step_timeout_ms,
-                         static_cast<long long>(kStallFactor * o_.step_timeout_ms));
-          }
+          const std::string reason = "no command for " + std::to_string(o_.step_timeout_ms) + " ms (agent hung)";
+          for (std::size_t i : pending) lose(i, k, reason);
+          break;
         }
         if (now >= next_resend) {  // a lost sample must not stall the run: re-send (agents repeat their answer)
           std::fill(resend.begin(), resend.end(), 0);
@@ -586,7 +561,6 @@ int SimNode::run() {
       j["command_rtt_p50_us"] = percentile(rtt_hist_us_, 0.50);
       j["command_rtt_p99_us"] = percentile(rtt_hist_us_, 0.99);
       j["command_rtt_max_us"] = hist_max(rtt_hist_us_);
-      if (o_.mode == Mode::kLockstep) j["transport_stalls"] = stalls_;  // steps where every agent was silent > step timeout
       if (o_.mode == Mode::kRealtime) {
         std::vector<std::uint64_t> all(kAgeBins, 0);
         for (std::size_t i = 0; i < n_; ++i) {

@@ -100,9 +100,6 @@ class SimNode {
   // F4); in real time (awaited_step_ = kNoStep) they never wake it: the loop
   // runs on the clock.
   static constexpr std::uint64_t kNoStep = ~0ull;
-  static constexpr std::int64_t kStallFactor = 10;  // lockstep: all-silent-but-alive waits this many step timeouts
-  bool stall_logged_ = false;                       // this step's stall already reported
-  std::uint64_t stalls_ = 0;                        // steps on which every agent was silent > step timeout
   std::uint64_t awaited_step_ = kNoStep;
   std::size_t awaited_left_ = 0;
   std::vector<AgentSeen> agents_;
