@@ -93,7 +93,22 @@ template <class T> int run_writer(kd::Participant& p, const Args& a, kd::QosProf
   }
   std::printf("probe writer: wrote %" PRIu64 " samples\n", a.count);
   std::fflush(stdout);
-  std::this_thread::sleep_for(std::chrono::milliseconds(a.linger_ms));
+  // A volatile reader that matched this writer only after the burst (discovery
+  // is asymmetric: Fast DDS may see a Cyclone reader before that reader sees
+  // it) acknowledges the burst without delivering it, as volatile durability
+  // allows. On the keep-last volatile profiles (State, Command) the writer
+  // therefore re-publishes the newest sample of each key while it lingers, as
+  // kairos-sim re-sends an unanswered state; readers accept repeats unless
+  // --expect-all.
+  const kd::QosSpec spec = kd::qos_spec(q);
+  const bool republish = spec.reliable && !spec.keep_all && !spec.transient_local && a.count > 0;
+  const auto linger_end = std::chrono::steady_clock::now() + std::chrono::milliseconds(a.linger_ms);
+  while (republish && !g_stop && std::chrono::steady_clock::now() < linger_end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::uint64_t k = std::min<std::uint64_t>(a.keys, a.count);
+    for (std::uint64_t i = a.count - k; i < a.count; ++i) w.write(kd::pattern::make<T>(i, a.keys));
+  }
+  std::this_thread::sleep_until(linger_end);
   return kOk;
 }
 
