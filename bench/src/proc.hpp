@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "kairos/node/common.hpp"
+
 namespace kairos::bench {
 
 class Child {
@@ -35,8 +37,9 @@ class Child {
   bool reaped_ = false;
 };
 
-// Directory of the running executable (/proc/self/exe).
-std::string self_dir();
+// Directory of the running executable, and mkdir -p: the processes' own helpers.
+using node::self_dir;
+using node::make_dirs;
 // CLOCK_MONOTONIC [s].
 double mono_s();
 // Child pids (direct) of `parent` whose /proc/<pid>/comm equals `name`.
@@ -49,7 +52,6 @@ long status_kb(pid_t pid, const std::string& key);
 long pss_kb(pid_t pid);
 // Whole file as a string ("" when missing).
 std::string slurp(const std::string& path);
-bool make_dirs(const std::string& path);
 bool file_exists(const std::string& path);
 bool executable(const std::string& path);
 // `p` made absolute against the current directory.

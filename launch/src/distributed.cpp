@@ -11,20 +11,12 @@
 #include <thread>
 
 #include "exit_codes.hpp"
+#include "kairos/node/common.hpp"
 #include "supervisor.hpp"
 
 namespace kairos::launch {
 
 namespace {
-
-std::string self_dir() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  buf[n] = '\0';
-  std::string p(buf);
-  return p.substr(0, p.find_last_of('/'));
-}
 
 std::string last_line(const std::string& path) {
   std::ifstream f(path);
@@ -116,9 +108,9 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
                     const std::atomic<bool>& stop) {
   const RunSetup rs = resolve(s, o);
   const int domain = d.domain >= 0 ? d.domain : fresh_domain();
-  const std::string bin = self_dir();
+  const std::string bin = node::self_dir();
   const std::string logs = o.out_dir + "/logs";
-  if (std::system(("mkdir -p '" + logs + "'").c_str()) != 0) {
+  if (!node::make_dirs(logs)) {
     std::fprintf(stderr, "kairos: cannot create %s\n", logs.c_str());
     return kExitUsage;
   }

@@ -1,7 +1,6 @@
 // `kairos`: the launcher. `kairos run SCENARIO` runs a scenario and writes a
 // run directory (metrics.json, trajectory.csv, plot.png, logs).
 #include <signal.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -15,23 +14,13 @@
 #include "distributed.hpp"
 #include "inprocess.hpp"
 #include "kairos/dds/dds.hpp"
+#include "kairos/node/common.hpp"
 #include "kairos/scenario/scenario.hpp"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
-
-bool make_dirs(const std::string& path) {
-  std::string cur;
-  for (std::size_t i = 0; i <= path.size(); ++i) {
-    if (i == path.size() || path[i] == '/') {
-      if (!cur.empty() && mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST) return false;
-    }
-    if (i < path.size()) cur += path[i];
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -95,7 +84,7 @@ int main(int argc, char** argv) {
   try {
     const scenario::Scenario s = scenario::load(scenario_path);
     if (opt.out_dir.empty()) opt.out_dir = "runs/" + s.name;
-    if (!make_dirs(opt.out_dir)) {
+    if (!kairos::node::make_dirs(opt.out_dir)) {
       std::fprintf(stderr, "kairos: cannot create run directory '%s': %s (choose another with --out)\n",
                    opt.out_dir.c_str(), std::strerror(errno));
       return launch::kExitUsage;

@@ -33,6 +33,9 @@ int stop_signal();
 /// mkdir -p; false (errno set) on failure.
 bool make_dirs(const std::string& path);
 
+/// Directory of the running executable (/proc/self/exe), "." if unknown.
+std::string self_dir();
+
 /// Parses argv with CLI11; returns -1 to go on, else the exit code to return
 /// (0 for --help, kExitUsage with a one-line message for a bad command line).
 int parse_cli(CLI::App& app, int argc, char** argv);
