@@ -260,6 +260,26 @@ check_arrival() {
   [ "$bad" = 0 ] || { kn_log "$bad vehicle(s) with e(t_b) > $limit m"; return 1; }
 }
 
+# The four hosts of the catch cases: sim .1, planner .2, a0 .3, a1 .4 on one
+# bridge; arguments (kairos-netem impairment) put a relay on the sim's link.
+four_hosts() {
+  kn_hub_up
+  kn_host_add planner 2
+  kn_host_add a0 3
+  kn_host_add a1 4
+  kn_host_add sim 1 "$@"
+}
+
+# RUN_DIR's trajectory.csv against the in-process run's, byte for byte.
+check_identical() {
+  if cmp -s "$RUN_DIR/trajectory.csv" "$KN_WORK/inprocess/trajectory.csv"; then
+    echo "  trajectory.csv byte-identical to the in-process run ($(wc -l <"$RUN_DIR/trajectory.csv") lines)"
+  else
+    echo "  FAIL trajectory.csv differs from the in-process run: $(cmp "$RUN_DIR/trajectory.csv" "$KN_WORK/inprocess/trajectory.csv" 2>&1 | head -1)"
+    return 1
+  fi
+}
+
 # ---------------------------------------------------------------------------
 case_catch() {
   local spec=$1 domain=${2:-21}
@@ -267,21 +287,12 @@ case_catch() {
   vendors "$spec" 2
   local scenario="$KN_SRC/scenarios/catch.yaml"
   inprocess_run "$scenario" "$KN_WORK/inprocess"
-  kn_hub_up
-  kn_host_add sim 1
-  kn_host_add planner 2
-  kn_host_add a0 3
-  kn_host_add a1 4
+  four_hosts
   local fail=0
   dist_run run "$scenario" "$domain" sim:sim planner:planner a0:agents=0 a1:agents=1 || fail=1
   echo "catch over 4 namespaces, $spec (sim $V_SIM, planner $V_PLANNER, agents ${V_AGENT[*]}): wall $RUN_WALL s"
   check_arrival "$RUN_DIR" 0.005 2 || fail=1
-  if cmp -s "$RUN_DIR/trajectory.csv" "$KN_WORK/inprocess/trajectory.csv"; then
-    echo "  trajectory.csv byte-identical to the in-process run ($(wc -l <"$RUN_DIR/trajectory.csv") lines)"
-  else
-    echo "  FAIL trajectory.csv differs from the in-process run: $(cmp "$RUN_DIR/trajectory.csv" "$KN_WORK/inprocess/trajectory.csv" 2>&1 | head -1)"
-    fail=1
-  fi
+  check_identical || fail=1
   [ $fail = 0 ] || exit 1
   echo "PASS"
 }
@@ -297,22 +308,13 @@ case_lockstep_impaired() {
   vendors "$spec" 2
   local scenario="$HERE/catch-short.yaml"
   inprocess_run "$scenario" "$KN_WORK/inprocess"
-  kn_hub_up
-  kn_host_add planner 2
-  kn_host_add a0 3
-  kn_host_add a1 4
-  kn_host_add sim 1 --delay 5ms --loss 1% --seed 11
+  four_hosts --delay 5ms --loss 1% --seed 11
   local fail=0 wall_imp
   dist_run imp "$scenario" "$domain" sim:sim planner:planner a0:agents=0 a1:agents=1 || fail=1
   wall_imp=$RUN_WALL
   echo "catch-short, sim link 5 ms one-way + 1 % loss, $spec (sim $V_SIM, planner $V_PLANNER, agents ${V_AGENT[*]}): wall $wall_imp s"
   check_arrival "$RUN_DIR" 0.005 2 || fail=1
-  if cmp -s "$RUN_DIR/trajectory.csv" "$KN_WORK/inprocess/trajectory.csv"; then
-    echo "  trajectory.csv byte-identical to the in-process run ($(wc -l <"$RUN_DIR/trajectory.csv") lines)"
-  else
-    echo "  FAIL trajectory.csv differs from the in-process run: $(cmp "$RUN_DIR/trajectory.csv" "$KN_WORK/inprocess/trajectory.csv" 2>&1 | head -1)"
-    fail=1
-  fi
+  check_identical || fail=1
   kn_relay_stop sim | sed 's/^/  relay sim: /'
   [ $fail = 0 ] || exit 1
   echo "PASS"
@@ -325,17 +327,12 @@ case_lockstep_plain() {
   vendors "$spec" 2
   local scenario="$HERE/catch-short.yaml"
   inprocess_run "$scenario" "$KN_WORK/inprocess"
-  kn_hub_up
-  kn_host_add sim 1
-  kn_host_add planner 2
-  kn_host_add a0 3
-  kn_host_add a1 4
+  four_hosts
   local fail=0
   dist_run plain "$scenario" "$domain" sim:sim planner:planner a0:agents=0 a1:agents=1 || fail=1
   echo "catch-short, no impairment, $spec: wall $RUN_WALL s"
   check_arrival "$RUN_DIR" 0.005 2 || fail=1
-  cmp -s "$RUN_DIR/trajectory.csv" "$KN_WORK/inprocess/trajectory.csv" &&
-    echo "  trajectory.csv byte-identical to the in-process run" || { echo "  FAIL trajectory differs"; fail=1; }
+  check_identical || fail=1
   [ $fail = 0 ] || exit 1
   echo "PASS"
 }
@@ -348,11 +345,7 @@ case_n8() {
   need_bin kairos kairos-sim kairos-planner kairos-agent
   vendors "$spec" 8
   local scenario="$KN_SRC/scenarios/catch.yaml"
-  kn_hub_up
-  kn_host_add sim 1
-  kn_host_add planner 2
-  kn_host_add a0 3
-  kn_host_add a1 4
+  four_hosts
   local fail=0
   dist_run n8 "$scenario" "$domain" sim:sim,agents=0-1 planner:planner,agents=2-3 a0:agents=4-5 a1:agents=6-7 \
     -- --agents 8 || fail=1
@@ -490,11 +483,7 @@ case_netpoint() {
   local spec=$1 delay=$2 loss=$3 seed=$4 scenario=${5:-$KN_SRC/scenarios/catch.yaml}
   need_bin kairos kairos-sim kairos-planner kairos-agent kairos-netem
   vendors "$spec" 2
-  kn_hub_up
-  kn_host_add planner 2
-  kn_host_add a0 3
-  kn_host_add a1 4
-  kn_host_add sim 1 --delay "${delay}ms" --loss "${loss}%" --seed "$seed"
+  four_hosts --delay "${delay}ms" --loss "${loss}%" --seed "$seed"
   dist_run rt "$scenario" 7 sim:sim planner:planner a0:agents=0 a1:agents=1 -- --mode realtime || true
   echo "netpoint $spec delay ${delay} ms loss ${loss} %: wall $RUN_WALL s"
   kn_relay_stop sim | sed 's/^/  relay sim: /'
