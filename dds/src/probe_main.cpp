@@ -171,7 +171,10 @@ int run_alive(kd::Participant& p, const Args& a) {
   std::printf("READY\n");
   std::fflush(stdout);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(a.timeout_ms);
-  while (!g_stop && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  while (!g_stop && std::chrono::steady_clock::now() < deadline) {  // as kairos-agent does
+    w.assert_liveliness();
+    std::this_thread::sleep_for(kd::kStatusAssertPeriod);
+  }
   return kOk;
 }
 

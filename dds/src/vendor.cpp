@@ -51,6 +51,7 @@ QosSpec qos_spec(QosProfile q) {
     case QosProfile::Status:
       s.transient_local = true;
       s.liveliness_lease_ns = 400'000'000;
+      s.liveliness_manual = true;
       break;
     case QosProfile::Stream:
       s.keep_all = true;

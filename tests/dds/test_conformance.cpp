@@ -260,7 +260,8 @@ TEST(Conformance, KeepLastDepthPerInstance) {
   EXPECT_EQ(got[0].plan_id, 8u);
 }
 
-// 5. A writer process killed with SIGKILL is seen as not alive within 1 s.
+// 5. A writer process killed with SIGKILL is seen as not alive within 1 s, and
+//    a live one that asserts every kStatusAssertPeriod is never reported lost.
 TEST(Conformance, KilledWriterNotAliveWithin1s) {
   const int d = domain(4);
   auto p = kd::make_participant(vendor(), d);
@@ -280,6 +281,13 @@ TEST(Conformance, KilledWriterNotAliveWithin1s) {
     ASSERT_TRUE(kd::wait_until([&] { return r.take_one().has_value(); }, 3s)) << "no status sample";
     {
       std::lock_guard<std::mutex> lock(mu);
+      events.clear();
+    }
+    if (round == 0) {  // three leases of asserting only (no writes): still alive throughout
+      std::this_thread::sleep_for(1200ms);
+      std::lock_guard<std::mutex> lock(mu);
+      for (auto& e : events) EXPECT_GT(e.second.alive_count, 0) << "live, asserting writer reported not alive";
+      EXPECT_EQ(r.alive_writers(), 1);
       events.clear();
     }
     const std::int64_t t_kill = kd::monotonic_ns();

@@ -67,6 +67,17 @@ void AgentNode::publish_status(std::uint8_t phase, const std::string& note) {
   }
   st.set_note(note);
   status_w_.write(st);
+  last_assert_ns_ = dds::monotonic_ns();  // a write asserts a manual-liveliness writer too
+}
+
+// The sim tells a dead agent from a live one by the Status writer's liveliness
+// (MANUAL_BY_TOPIC, 400 ms lease; see dds.hpp): every loop of this main thread
+// wakes at least every 50 ms and calls this.
+void AgentNode::keep_alive() {
+  const std::int64_t now = dds::monotonic_ns();
+  if (now - last_assert_ns_ < std::chrono::nanoseconds(dds::kStatusAssertPeriod).count()) return;
+  last_assert_ns_ = now;
+  status_w_.assert_liveliness();
 }
 
 int AgentNode::wait_plan() {
@@ -75,6 +86,7 @@ int AgentNode::wait_plan() {
   while (std::chrono::steady_clock::now() < deadline) {
     if (stop_.load()) return node::kExitInterrupted;
     plan_r_.wait_for_data(50ms);
+    keep_alive();
     while (auto pl = plan_r_.take_one()) {
       seen_n = pl->n_vehicles;
       if (pl->n_vehicles <= o_.id) {
@@ -212,6 +224,7 @@ int AgentNode::run() {
         return node::kExitMiddleware;
       }
       std::this_thread::sleep_for(10ms);
+      keep_alive();
     }
   }
   publish_status(msg::AgentStatus::kFlying, "ready");
@@ -226,6 +239,7 @@ int AgentNode::run() {
     const bool first = first_state_;
     const std::int64_t last = last_state_ns_;
     l.unlock();
+    keep_alive();
     if (stop_.load()) {
       rc = node::kExitInterrupted;
       break;

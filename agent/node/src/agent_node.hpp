@@ -54,6 +54,7 @@ class AgentNode {
 
  private:
   void publish_status(std::uint8_t phase, const std::string& note);
+  void keep_alive();  // asserts the Status writer's liveliness every dds::kStatusAssertPeriod
   void drain_states();                                   // takes every state sample, handles the newest
   void handle(const dds::msg::VehicleState& s);          // one state -> one command
   int wait_plan();                                       // -1 on success, else exit code
@@ -63,6 +64,7 @@ class AgentNode {
   std::uint64_t steps_ = 0;
   std::unique_ptr<dds::Participant> p_;
   dds::Writer<dds::msg::AgentStatus> status_w_;
+  std::int64_t last_assert_ns_ = 0;  // main thread only
   dds::Reader<dds::msg::Plan> plan_r_;
   dds::Reader<dds::msg::VehicleState> state_r_;
   dds::Writer<dds::msg::Command> cmd_w_;

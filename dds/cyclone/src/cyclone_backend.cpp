@@ -169,7 +169,7 @@ struct Qos {
     if (s.transient_local && !s.keep_all)
       dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, s.depth, DDS_LENGTH_UNLIMITED,
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
-    dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC,
+    dds_qset_liveliness(q, s.liveliness_manual ? DDS_LIVELINESS_MANUAL_BY_TOPIC : DDS_LIVELINESS_AUTOMATIC,
                         s.liveliness_lease_ns > 0 ? static_cast<dds_duration_t>(s.liveliness_lease_ns) : DDS_INFINITY);
   }
   ~Qos() { dds_delete_qos(q); }
@@ -257,6 +257,10 @@ class CycloneWriter final : public backend::WriterImpl {
   }
   bool wait_for_acks(std::chrono::nanoseconds timeout) override {
     return dds_wait_for_acks(wr_.h, to_dds(timeout)) == DDS_RETCODE_OK;
+  }
+  void assert_liveliness() override {
+    const dds_return_t rc = dds_assert_liveliness(wr_.h);
+    if (rc != DDS_RETCODE_OK) fail("dds_assert_liveliness on topic '" + topic_name_ + "'", rc);
   }
 
  private:

@@ -183,6 +183,10 @@ class FastWriter final : public backend::WriterImpl {
       if (std::chrono::steady_clock::now() >= deadline) return false;
     }
   }
+  void assert_liveliness() override {
+    if (writer_->assert_liveliness() != ReturnCode_t::RETCODE_OK)
+      throw Error("fastdds: assert_liveliness failed on topic '" + topic_name_ + "'");
+  }
 
  private:
   std::shared_ptr<Core> core_;

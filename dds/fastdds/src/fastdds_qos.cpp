@@ -182,8 +182,7 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
     d.leaseDuration_announcementperiod = ms(1000);
   }
   if (b.avoid_builtin_multicast == lb.avoid_builtin_multicast && !user_peers) {
-    // Builtin traffic (SEDP, and WLP liveliness assertions every lease/2 for each
-    // Status writer) goes out once by multicast instead of once per remote
+    // Builtin traffic (SEDP, SPDP replies) goes out once by multicast instead of once per remote
     // participant by unicast: with N participants on a host that is N-1 times
     // fewer datagrams. Not with peers: a remote host behind a router advertises
     // the multicast locator too, and as soon as two of its participants share
@@ -236,7 +235,7 @@ void apply_common(const QosSpec& spec, Q& q) {
     rl.max_samples = q.history().depth * kMaxInstances;
   }
   rl.allocated_samples = std::min(rl.allocated_samples, 16);
-  q.liveliness().kind = fd::AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().kind = spec.liveliness_manual ? fd::MANUAL_BY_TOPIC_LIVELINESS_QOS : fd::AUTOMATIC_LIVELINESS_QOS;
   if (spec.liveliness_lease_ns > 0) {
     q.liveliness().lease_duration = from_ns(spec.liveliness_lease_ns);
   } else {

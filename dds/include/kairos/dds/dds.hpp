@@ -52,13 +52,22 @@ Vendor resolve_vendor(const std::string& cli_value);
 //  Plan    : reliable, transient-local, keep-last 1 per instance (key vehicle_id):
 //            a late-joining reader receives every vehicle's current plan.
 //  Swarm   : best effort, keep-last 1, volatile.    monitoring, loss tolerated.
-//  Status  : reliable, keep-last 1, transient-local, liveliness AUTOMATIC with a
-//            400 ms lease: a dead (even SIGKILLed) writer is reported not alive
-//            in < 1 s.
+//  Status  : reliable, keep-last 1, transient-local, liveliness MANUAL_BY_TOPIC
+//            with a 400 ms lease: the writer asserts it (Writer::assert_liveliness,
+//            every kStatusAssertPeriod, or any write), so a dead (even SIGKILLed)
+//            or stopped writer is reported not alive in < 1 s. Manual, not
+//            AUTOMATIC: automatic liveliness is asserted per participant to every
+//            participant of the domain (reliable, multicast, acknowledged by all),
+//            O(N^2) messages per lease for N processes, which at N = 64 cost more
+//            than the control traffic; a manual assertion goes to this writer's
+//            readers only (the sim). bench/FINDINGS.md "Liveliness" has the numbers.
 //  Stream  : reliable, keep-all, volatile (writer blocks, bounded by a 10 s
 //            max_blocking_time, when the reader's resources are full). For lossless
 //            sequences (logs, bulk transfers, the conformance suite's 10 000 samples).
 enum class QosProfile { State, Command, Plan, Swarm, Status, Stream };
+// How often a Status writer must assert its liveliness (lease 400 ms: a quarter,
+// so one late wake-up of the asserting thread does not read as a death).
+constexpr std::chrono::milliseconds kStatusAssertPeriod{100};
 const char* to_string(QosProfile q);
 
 // Vendor-neutral description of a profile; backends map this 1:1 onto their QoS.
@@ -67,7 +76,8 @@ struct QosSpec {
   bool transient_local = false;
   bool keep_all = false;          // else keep-last `depth`
   int depth = 1;
-  std::int64_t liveliness_lease_ns = 0;  // 0: infinite lease (automatic liveliness)
+  std::int64_t liveliness_lease_ns = 0;  // 0: infinite lease
+  bool liveliness_manual = false;         // MANUAL_BY_TOPIC (writer asserts), else AUTOMATIC
   std::int64_t max_blocking_ns = 100'000'000;  // reliable writer max blocking time
 };
 QosSpec qos_spec(QosProfile q);
@@ -111,6 +121,8 @@ class WriterImpl {
   // Blocks until every matched reliable reader acknowledged all samples
   // written so far; false on timeout.
   virtual bool wait_for_acks(std::chrono::nanoseconds timeout) = 0;
+  // Asserts this writer's liveliness (MANUAL_BY_TOPIC profiles; no-op effect otherwise).
+  virtual void assert_liveliness() = 0;
 };
 
 class ReaderImpl {
@@ -144,6 +156,7 @@ class Writer {
     return wait_until([&] { return impl_->matched_count() >= n; }, timeout);
   }
   bool wait_for_acks(std::chrono::nanoseconds timeout) { return impl_->wait_for_acks(timeout); }
+  void assert_liveliness() { impl_->assert_liveliness(); }
   explicit operator bool() const { return impl_ != nullptr; }
 
  private:
