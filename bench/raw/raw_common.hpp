@@ -26,6 +26,7 @@
 #include <cstring>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace kairos_bench_raw {
@@ -108,6 +109,22 @@ struct PingState {
     if (wake) cv.notify_all();
   }
 };
+
+// Polls (2 ms) until every vehicle's state writer and command reader are
+// matched; false, with a message, once now_ns() passes deadline_ns.
+template <class MatchedFn>
+bool wait_all_matched(std::size_t n, std::int64_t deadline_ns, const Args& a, MatchedFn matched, const char* prog) {
+  for (std::size_t i = 0; i < n; ++i) {
+    while (!matched(i)) {
+      if (now_ns() > deadline_ns) {
+        std::fprintf(stderr, "%s: ping: vehicle %zu not matched within %.0f s\n", prog, i, a.timeout_s);
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  return true;
+}
 
 // The lockstep loop of the ping side (the bare prototype of kairos-sim's):
 // write state k of every vehicle, wait for every answer to k, next k.

@@ -133,15 +133,7 @@ int main(int argc, char** argv) {
         return 2;
       }
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      while (!matched(wr[i], rd[i])) {
-        if (now_ns() > deadline) {
-          std::fprintf(stderr, "%s: ping: vehicle %zu not matched within %.0f s\n", kProg, i, a.timeout_s);
-          return 2;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      }
-    }
+    if (!wait_all_matched(n, deadline, a, [&](std::size_t i) { return matched(wr[i], rd[i]); }, kProg)) return 2;
     const double matched_s = static_cast<double>(now_ns() - t0) * 1e-9;
     std::vector<kairos_msg_VehicleState> s(n);
     for (std::size_t i = 0; i < n; ++i) {

@@ -174,6 +174,31 @@ TEST(Launcher, SigkillOfOneAgentAtTwoSecondsLosesOnlyThatVehicleAndLeavesNoOrpha
   EXPECT_EQ(processes_on_domain(domain), 0);
 }
 
+// The Status writer's liveliness is manual (the agent asserts it every
+// 100 ms): a SIGKILLed agent must be named dead by liveliness, not merely
+// timed out, whichever vendor each side runs.
+void sigkilled_agent_is_named_dead(const std::string& name, const std::string& sim_vendor,
+                                   const std::string& agent_vendor, int domain) {
+  const LaunchResult r = kairos_run(name, {"--fault", "1:kill-at-step:2000", "--dds-sim", sim_vendor, "--dds-planner",
+                                           sim_vendor, "--dds-agents", agent_vendor, "--domain", std::to_string(domain)});
+  EXPECT_EQ(r.proc.exit_code, 1) << r.proc.output;
+  ASSERT_TRUE(r.metrics.is_object()) << r.proc.output;
+  const auto& v1 = r.metrics["vehicles"][1];
+  EXPECT_TRUE(v1["lost"].get<bool>()) << v1.dump();
+  EXPECT_EQ(v1["lost_reason"], "agent process died (liveliness lost)") << v1.dump();
+  EXPECT_NEAR(v1["lost_at_s"].get<double>(), 2.0, 1.1) << v1.dump();
+  EXPECT_FALSE(r.metrics["vehicles"][0]["lost"].get<bool>());
+  EXPECT_EQ(processes_on_domain(domain), 0);
+}
+
+TEST(Launcher, SigkilledCycloneAgentIsNamedDeadByAFastDdsSim) {
+  sigkilled_agent_is_named_dead("kill-fd-cy", "fastdds", "cyclone", kDomainBase + 10);
+}
+
+TEST(Launcher, SigkilledFastDdsAgentIsNamedDeadByACycloneSim) {
+  sigkilled_agent_is_named_dead("kill-cy-fd", "cyclone", "fastdds", kDomainBase + 11);
+}
+
 TEST(Launcher, CtrlCStopsEveryChildWithinTwoSecondsAndKeepsTheData) {
   const int domain = kDomainBase + 9;
   const std::string dir = fresh_dir("ctrlc");

@@ -197,6 +197,9 @@ std::string default_config(int domain_id) {
          "<AllowMulticast>default</AllowMulticast></General>"
          "<Discovery><MaxAutoParticipantIndex>" + std::to_string(max_index) +
          "</MaxAutoParticipantIndex><SPDPInterval>1s</SPDPInterval></Discovery>"
+         // One receive thread per process instead of two or three: 64 agents
+         // matched in 8.4-8.7 s instead of 10.4-10.6 s (bench/FINDINGS.md).
+         "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>"
          "</Domain></CycloneDDS>";
 }
 
