@@ -16,7 +16,7 @@ for v in cyclone fastdds; do
   run latency --dds "$v" --samples 10000 --out "$OUT/latency-$v"
 done
 for v in cyclone fastdds; do
-  run scale --dds "$v" --raw --point-timeout-s 900 --out "$OUT/scale-$v-lockstep"
+  run scale --dds "$v" --raw --out "$OUT/scale-$v-lockstep"
 done
 run scale --dds cyclone --mode realtime --agents 1,2,4,8,16 --out "$OUT/scale-cyclone-realtime"
 run scale --dds fastdds --mode realtime --agents 1,4,16 --out "$OUT/scale-fastdds-realtime"

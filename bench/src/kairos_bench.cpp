@@ -469,7 +469,7 @@ struct ScaleOptions {
   std::string mode = "lockstep";
   std::string out;
   std::string scenario;
-  double point_timeout_s = 300.0;
+  double point_timeout_s = 900.0;
   double rate = 1.0;
   bool raw = false;
 };
@@ -708,7 +708,7 @@ int main(int argc, char** argv) {
   sc->add_option("--out", so.out, "output directory (default bench-out/scale-<dds>-<mode>)");
   sc->add_option("--scenario", so.scenario, "scenario (default scenarios/catch.yaml)");
   sc->add_flag("--raw", so.raw, "lockstep: after each N also run the bare lockstep prototype (vendor API, N pong processes)");
-  sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 300)")
+  sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 900: Fast DDS needs ~330 s for N = 64 on 2 cores)")
       ->check(CLI::PositiveNumber);
   kb::NetworkOptions no;
   CLI::App* net = app.add_subcommand(
