@@ -87,7 +87,8 @@ def main(dirs):
             print("| %s | %s | %d | %s | %s | %s | %s | %s | %s (%s, %s) | %s | %s | %s | %s |" % (
                 p["dds"], p["mode"], p["agents"], fmt(p.get("realtime_factor")), fmt(p.get("raw_realtime_factor")),
                 fmt(p.get("rtf_ratio_kairos_over_raw")),
-                fmt(p.get("late_fraction"), "%.4f") if p["mode"] == "realtime" else "-",
+                (fmt(p.get("late_fraction"), "%.4f") + (" (bare %.4f)" % p["raw_late_fraction"] if p.get("raw_late_fraction") is not None else ""))
+                if p["mode"] == "realtime" else "-",
                 fmt(p.get("p99_age_steps"), "%.0f") if p["mode"] == "realtime" else "-",
                 fmt(p.get("rss_mb_per_agent"), "%.1f"), fmt(p.get("rss_anon_mb_per_agent"), "%.1f"),
                 fmt(p.get("pss_mb_per_agent"), "%.1f"), fmt(p.get("discovery_s"), "%.1f"),

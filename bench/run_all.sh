@@ -18,7 +18,7 @@ done
 for v in cyclone fastdds; do
   run scale --dds "$v" --raw --out "$OUT/scale-$v-lockstep"
 done
-run scale --dds cyclone --mode realtime --agents 1,2,4,8,16 --out "$OUT/scale-cyclone-realtime"
+run scale --dds cyclone --mode realtime --raw --agents 1,2,4,8,16 --out "$OUT/scale-cyclone-realtime"
 run scale --dds fastdds --mode realtime --agents 1,4,16 --out "$OUT/scale-fastdds-realtime"
 /usr/bin/python3 "$ROOT/bench/results_table.py" "$OUT"/latency-cyclone "$OUT"/latency-fastdds \
   "$OUT"/scale-cyclone-lockstep "$OUT"/scale-fastdds-lockstep "$OUT"/scale-cyclone-realtime "$OUT"/scale-fastdds-realtime \

@@ -18,12 +18,14 @@
 
 #include <time.h>
 
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -46,6 +48,7 @@ struct Args {
   double timeout_s = 60.0;
   int vehicles = 1;  // ping: vehicles served in lockstep; pong: ignored
   int id = 0;        // pong: the vehicle it answers for
+  long period_us = 0;  // ping: 0 = lockstep; else real time, one step per period (as kairos-sim --mode realtime)
 };
 
 inline int parse_args(int argc, char** argv, Args& a, const char* prog) {
@@ -66,8 +69,9 @@ inline int parse_args(int argc, char** argv, Args& a, const char* prog) {
     else if (k == "--timeout-s") a.timeout_s = std::atof(val());
     else if (k == "--vehicles") a.vehicles = std::atoi(val());
     else if (k == "--id") a.id = std::atoi(val());
+    else if (k == "--period-us") a.period_us = std::atol(val());
     else if (k == "--help" || k == "-h") {
-      std::printf("%s --role ping|pong --domain D --samples N [--warmup W] [--out FILE] [--timeout-s T] [--vehicles N (ping)] [--id I (pong)]\n", prog);
+      std::printf("%s --role ping|pong --domain D --samples N [--warmup W] [--out FILE] [--timeout-s T] [--vehicles N (ping)] [--period-us P (ping: real time)] [--id I (pong)]\n", prog);
       std::exit(0);
     } else {
       std::fprintf(stderr, "%s: unknown argument '%s' (see --help)\n", prog, k.c_str());
@@ -78,8 +82,8 @@ inline int parse_args(int argc, char** argv, Args& a, const char* prog) {
     std::fprintf(stderr, "%s: --role ping|pong is required\n", prog);
     return 3;
   }
-  if (a.domain < 0 || a.domain > 232 || a.samples < 1 || a.warmup < 0 || a.vehicles < 1 || a.id < 0) {
-    std::fprintf(stderr, "%s: bad --domain/--samples/--warmup\n", prog);
+  if (a.domain < 0 || a.domain > 232 || a.samples < 1 || a.warmup < 0 || a.vehicles < 1 || a.id < 0 || a.period_us < 0) {
+    std::fprintf(stderr, "%s: bad --domain/--samples/--warmup/--vehicles/--id/--period-us\n", prog);
     return 3;
   }
   return -1;
@@ -126,6 +130,35 @@ bool wait_all_matched(std::size_t n, std::int64_t deadline_ns, const Args& a, Ma
   return true;
 }
 
+// The real-time loop of the ping side (--period-us P, the bare prototype of
+// kairos-sim --mode realtime): state k of every vehicle is written at
+// t0 + k P whether or not the answers have come; at the next tick an answer to
+// k that has not arrived counts as late, as kairos-sim counts a command older
+// than the step it is applied to. Returns the late fraction after the warm-up.
+inline double realtime_rounds(const Args& a, std::size_t n, PingState& st, const std::function<void(std::uint64_t, std::size_t)>& write) {
+  const std::uint64_t total = static_cast<std::uint64_t>(a.samples + a.warmup);
+  std::uint64_t late = 0, counted = 0;
+  const std::int64_t t0 = now_ns();
+  for (std::uint64_t k = 0; k <= total; ++k) {
+    const std::int64_t tick = t0 + static_cast<std::int64_t>(k) * a.period_us * 1000;
+    timespec ts{static_cast<time_t>(tick / 1'000'000'000), static_cast<long>(tick % 1'000'000'000)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+    {
+      std::lock_guard<std::mutex> l(st.mu);
+      if (k > static_cast<std::uint64_t>(a.warmup)) {
+        for (std::size_t i = 0; i < n; ++i) late += st.answered[i] != k;  // no answer to k-1 yet
+        counted += n;
+      }
+      st.cur = k;
+      st.remaining = n;
+    }
+    if (k < total)
+      for (std::size_t i = 0; i < n; ++i) write(k, i);
+  }
+  return counted ? static_cast<double>(late) / static_cast<double>(counted) : 0.0;
+}
+
 // The lockstep loop of the ping side (the bare prototype of kairos-sim's):
 // write state k of every vehicle, wait for every answer to k, next k.
 // `write(step, vehicle)` writes VehicleState `step` of `vehicle`.
@@ -141,7 +174,9 @@ int ping_loop(const Args& a, std::size_t n, double matched_s, PingState& st, Wri
   }
   const std::int64_t deadline = now_ns() + static_cast<std::int64_t>(a.timeout_s * 1e9);
   std::int64_t t_start = now_ns();
-  for (std::uint64_t k = 0; k < total; ++k) {
+  double late_fraction = -1.0;
+  if (a.period_us > 0) late_fraction = realtime_rounds(a, n, st, write);
+  for (std::uint64_t k = 0; a.period_us == 0 && k < total; ++k) {
     if (k == static_cast<std::uint64_t>(a.warmup)) t_start = now_ns();
     {
       std::lock_guard<std::mutex> l(st.mu);
@@ -187,8 +222,10 @@ int ping_loop(const Args& a, std::size_t n, double matched_s, PingState& st, Wri
     FILE* j = std::fopen((a.out + ".json").c_str(), "w");
     if (j) {
       // Sim seconds per wall second at dt = 1 ms (the bare lockstep real-time factor).
-      std::fprintf(j, "{\"vehicles\": %zu, \"steps\": %ld, \"wall_s\": %.6f, \"realtime_factor\": %.6f, \"matched_s\": %.6f}\n",
+      std::fprintf(j, "{\"vehicles\": %zu, \"steps\": %ld, \"wall_s\": %.6f, \"realtime_factor\": %.6f, \"matched_s\": %.6f",
                    n, a.samples, wall_s, wall_s > 0 ? static_cast<double>(a.samples) * 1e-3 / wall_s : 0.0, matched_s);
+      if (late_fraction >= 0) std::fprintf(j, ", \"period_us\": %ld, \"late_fraction\": %.6f", a.period_us, late_fraction);
+      std::fprintf(j, "}\n");
       std::fclose(j);
     }
   }

@@ -432,7 +432,9 @@ int cmd_latency(const LatencyOptions& o_in) {
 
 // The bare lockstep prototype (kairos-bench-raw-<vendor> ping --vehicles N
 // and N pong processes): its real-time factor at dt = 1 ms and match time.
-json raw_lockstep(const std::string& dds, const std::string& bin, int n, long steps, double timeout_s,
+// The bare prototype at N (vendor API, N pong processes): lockstep when
+// period_us == 0, else real time with one step per period_us.
+json raw_baseline(const std::string& dds, const std::string& bin, int n, long steps, long period_us, double timeout_s,
                   const std::string& dir) {
   kb::make_dirs(dir);
   const std::string exe = bin + "/kairos-bench-raw-" + dds;
@@ -445,7 +447,7 @@ json raw_lockstep(const std::string& dds, const std::string& bin, int n, long st
                                                 ns, "--warmup", "0", "--timeout-s", t},
                        i < 4 ? dir + "/pong" + std::to_string(i) + ".log" : std::string());
   kb::Child ping({exe, "--role", "ping", "--vehicles", std::to_string(n), "--domain", d, "--samples", ns, "--warmup", "0",
-                  "--timeout-s", t, "--out", dir + "/raw.csv"},
+                  "--timeout-s", t, "--period-us", std::to_string(period_us), "--out", dir + "/raw.csv"},
                  dir + "/ping.log");
   int rc = -1;
   const double t_end = kb::mono_s() + timeout_s + 5;
@@ -648,15 +650,20 @@ int cmd_scale(const ScaleOptions& o_in) {
                  n, num("realtime_factor"), num("late_fraction"), num("p99_age_steps"), num("rss_mb_per_agent"),
                  num("rss_mb_per_agent_max"), num("rss_anon_mb_per_agent"), num("pss_mb_per_agent"), num("discovery_s"), p["success"].get<bool>() ? "yes" : "NO",
                  timed_out ? " (TIMED OUT)" : "");
-    if (o.raw && o.mode == "lockstep" && !timed_out && !g_stop.load()) {
-      // Interleaved with the kairos point: the bare lockstep prototype at the same N.
+    if (o.raw && !timed_out && !g_stop.load()) {
+      // Interleaved with the kairos point: the bare prototype at the same N and mode.
       const long steps = p.contains("sim_s") && p["sim_s"].is_number()
                              ? std::lround(p["sim_s"].get<double>() * 1000.0)
                              : 12000;
-      std::fprintf(stderr, "kairos-bench scale %s: N=%d raw lockstep baseline (%ld steps)...\n", o.dds.c_str(), n, steps);
-      const json r = raw_lockstep(o.dds, bin, n, steps, o.point_timeout_s, o.out + "/" + std::to_string(n) + "/raw");
+      const long period_us = o.mode == "realtime" ? std::lround(1000.0 / o.rate) : 0;  // dt 1 ms
+      std::fprintf(stderr, "kairos-bench scale %s: N=%d raw %s baseline (%ld steps)...\n", o.dds.c_str(), n,
+                   o.mode.c_str(), steps);
+      const json r = raw_baseline(o.dds, bin, n, steps, period_us, o.point_timeout_s, o.out + "/" + std::to_string(n) + "/raw");
       p["raw"] = r;
-      if (r.contains("realtime_factor") && r["realtime_factor"].is_number() && num("realtime_factor") > 0) {
+      if (period_us > 0 && r.contains("late_fraction") && r["late_fraction"].is_number()) {
+        p["raw_late_fraction"] = r["late_fraction"];
+        std::fprintf(stderr, "  N=%d raw: late %.4f (kairos %.4f)\n", n, r["late_fraction"].get<double>(), num("late_fraction"));
+      } else if (period_us == 0 && r.contains("realtime_factor") && r["realtime_factor"].is_number() && num("realtime_factor") > 0) {
         p["raw_realtime_factor"] = r["realtime_factor"];
         p["rtf_ratio_kairos_over_raw"] = num("realtime_factor") / r["realtime_factor"].get<double>();
         p["raw_matched_s"] = r.value("matched_s", 0.0);
@@ -707,7 +714,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   sc->add_option("--out", so.out, "output directory (default bench-out/scale-<dds>-<mode>)");
   sc->add_option("--scenario", so.scenario, "scenario (default scenarios/catch.yaml)");
-  sc->add_flag("--raw", so.raw, "lockstep: after each N also run the bare lockstep prototype (vendor API, N pong processes)");
+  sc->add_flag("--raw", so.raw, "after each N also run the bare prototype in the same mode (vendor API, N pong processes)");
   sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 900: Fast DDS needs ~330 s for N = 64 on 2 cores)")
       ->check(CLI::PositiveNumber);
   kb::NetworkOptions no;

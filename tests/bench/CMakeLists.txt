@@ -31,6 +31,14 @@ foreach(v ${_vendors})
             --dds ${v} --agents 1,2 --mode lockstep --point-timeout-s 120)
   set_tests_properties(bench.latency.${v} bench.scale.${v} PROPERTIES LABELS bench TIMEOUT 300)
 endforeach()
+# The bare prototype beside kairos in real time (--raw), one short point.
+if(TARGET kairos_cyclone_types)
+  add_test(NAME bench.scale_realtime_raw.cyclone
+    COMMAND ${_py} ${_check} $<TARGET_FILE:kairos-bench> ${_out}/scale-realtime-raw-cyclone scale
+            --dds cyclone --agents 1 --mode realtime --raw --point-timeout-s 120
+            --scenario ${PROJECT_SOURCE_DIR}/tests/distributed/catch-short.yaml)
+  set_tests_properties(bench.scale_realtime_raw.cyclone PROPERTIES LABELS bench TIMEOUT 300)
+endif()
 
 # The latency-tolerance study, two short points (catch-short.yaml: t_b = 2 s,
 # 3 s in all) on Cyclone: needs root for the network namespaces (skips

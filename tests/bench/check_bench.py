@@ -81,6 +81,10 @@ def main():
                 fail("success is not a bool")
             if p["mode"] == "realtime" and not is_num(p["late_fraction"]):
                 fail("late_fraction %r" % p["late_fraction"])
+            if "--raw" in extra:  # the bare prototype ran in the same mode
+                k = "raw_late_fraction" if p["mode"] == "realtime" else "raw_realtime_factor"
+                if not is_num(p.get(k)) or p[k] < 0:
+                    fail("--raw: %s %r (raw: %r)" % (k, p.get(k), p.get("raw")))
         if not os.path.getsize(os.path.join(out, "scale.png")):
             fail("scale.png empty")
         print("ok: " + ", ".join("N=%d rtf %.2f rss %.1f MB" % (p["agents"], p["realtime_factor"], p["rss_mb_per_agent"])
