@@ -62,6 +62,7 @@ struct Args {
   int linger_ms = 1500;
   int peers = 2;
   bool expect_all = false;
+  bool handshake = false;
 };
 
 kd::QosProfile default_qos(kd::TopicType t) {
@@ -82,6 +83,23 @@ template <class T> int run_writer(kd::Participant& p, const Args& a, kd::QosProf
     std::fprintf(stderr, "probe writer: timeout waiting for %d matched reader(s) (have %d)\n", a.wait_matched,
                  w.matched_count());
     return kTimeout;
+  }
+  if (a.handshake) {
+    // Discovery is asymmetric: this writer may see the reader long before the
+    // reader sees this writer (SEDP lost on an impaired link), and a volatile
+    // reader does not get what was written before *it* matched. The reader
+    // says so on <topic>/ready once it has matched us; only then write.
+    auto ready = p.create_reader<kd::msg::AgentStatus>(a.topic + "/ready", kd::QosProfile::Status);
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    bool got = false;
+    while (!g_stop && !got && std::chrono::steady_clock::now() < end) {
+      got = ready.take_one().has_value();
+      if (!got) ready.wait_for_data(100ms);
+    }
+    if (!got) {
+      std::fprintf(stderr, "probe writer: --handshake: the reader did not report a match within %d ms\n", a.timeout_ms);
+      return kTimeout;
+    }
   }
   for (std::uint64_t i = 0; i < a.count && !g_stop; ++i) {
     w.write(kd::pattern::make<T>(i, a.keys));
@@ -115,6 +133,15 @@ template <class T> int run_writer(kd::Participant& p, const Args& a, kd::QosProf
 template <class T> int run_reader(kd::Participant& p, const Args& a, kd::QosProfile q) {
   auto r = p.create_reader<T>(a.topic, q);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(a.timeout_ms);
+  kd::Writer<kd::msg::AgentStatus> ready;  // --handshake: "this reader has matched the writer"
+  if (a.handshake) {
+    if (!r.wait_for_matched(1, deadline - std::chrono::steady_clock::now())) {
+      std::fprintf(stderr, "probe reader: --handshake: no writer matched within %d ms\n", a.timeout_ms);
+      return kTimeout;
+    }
+    ready = p.create_writer<kd::msg::AgentStatus>(a.topic + "/ready", kd::QosProfile::Status);
+    ready.write(kd::pattern::make<kd::msg::AgentStatus>(0));
+  }
   std::map<std::uint32_t, std::uint64_t> next;  // per key: smallest acceptable next index
   std::set<std::uint32_t> got_last;
   std::uint64_t received = 0;
@@ -249,6 +276,8 @@ int main(int argc, char** argv) {
   app.add_option("--linger-ms", a.linger_ms, "writer/discover: stay this long after the last write [ms]");
   app.add_option("--peers", a.peers, "discover: total number of participants (including this one)");
   app.add_flag("--expect-all", a.expect_all, "reader: every sample, in order, none lost");
+  app.add_flag("--handshake", a.handshake,
+               "writer and reader: write only once the reader has matched the writer (it says so on <topic>/ready)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

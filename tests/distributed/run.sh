@@ -173,9 +173,9 @@ case_probe() {
   local n=1000 t0 t1 rc_r=0 rc_w=0
   t0=$(date +%s.%N)
   kn_spawn reader "$(kn_ns a1)" 60 "$KN_BIN/kairos-dds-probe" --dds "$rv" --domain "$domain" --role reader \
-    --type state --qos stream --count $n --expect-all --timeout-ms 40000
+    --type state --qos stream --count $n --expect-all --handshake --timeout-ms 40000
   kn_spawn writer "$(kn_ns a0)" 60 "$KN_BIN/kairos-dds-probe" --dds "$wv" --domain "$domain" --role writer \
-    --type state --qos stream --count $n --period-us 1000 --timeout-ms 40000
+    --type state --qos stream --count $n --period-us 1000 --handshake --timeout-ms 40000
   kn_wait reader || rc_r=$?
   t1=$(date +%s.%N)
   kn_wait writer || rc_w=$?
