@@ -25,7 +25,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -135,7 +134,8 @@ bool wait_all_matched(std::size_t n, std::int64_t deadline_ns, const Args& a, Ma
 // t0 + k P whether or not the answers have come; at the next tick an answer to
 // k that has not arrived counts as late, as kairos-sim counts a command older
 // than the step it is applied to. Returns the late fraction after the warm-up.
-inline double realtime_rounds(const Args& a, std::size_t n, PingState& st, const std::function<void(std::uint64_t, std::size_t)>& write) {
+template <class WriteFn>
+double realtime_rounds(const Args& a, std::size_t n, PingState& st, WriteFn& write) {
   const std::uint64_t total = static_cast<std::uint64_t>(a.samples + a.warmup);
   std::uint64_t late = 0, counted = 0;
   const std::int64_t t0 = now_ns();
@@ -161,22 +161,12 @@ inline double realtime_rounds(const Args& a, std::size_t n, PingState& st, const
 
 // The lockstep loop of the ping side (the bare prototype of kairos-sim's):
 // write state k of every vehicle, wait for every answer to k, next k.
-// `write(step, vehicle)` writes VehicleState `step` of `vehicle`.
-// Writes a.out (CSV step,vehicle,rtt_ns without the warm-up) and a.out.json.
+// t_start is set when the warm-up ends. Returns 0, or 2 on timeout.
 template <class WriteFn>
-int ping_loop(const Args& a, std::size_t n, double matched_s, PingState& st, WriteFn write, const char* prog) {
+int lockstep_rounds(const Args& a, std::size_t n, PingState& st, WriteFn& write, const char* prog, std::int64_t& t_start) {
   const std::uint64_t total = static_cast<std::uint64_t>(a.samples + a.warmup);
-  {
-    std::lock_guard<std::mutex> l(st.mu);
-    st.n = n;
-    st.answered.assign(n, 0);
-    st.rtt_ns.assign(static_cast<std::size_t>(total) * n, 0);
-  }
   const std::int64_t deadline = now_ns() + static_cast<std::int64_t>(a.timeout_s * 1e9);
-  std::int64_t t_start = now_ns();
-  double late_fraction = -1.0;
-  if (a.period_us > 0) late_fraction = realtime_rounds(a, n, st, write);
-  for (std::uint64_t k = 0; a.period_us == 0 && k < total; ++k) {
+  for (std::uint64_t k = 0; k < total; ++k) {
     if (k == static_cast<std::uint64_t>(a.warmup)) t_start = now_ns();
     {
       std::lock_guard<std::mutex> l(st.mu);
@@ -205,6 +195,28 @@ int ping_loop(const Args& a, std::size_t n, double matched_s, PingState& st, Wri
       }
       st.cv.wait_for(l, std::chrono::nanoseconds(resend - now));
     }
+  }
+  return 0;
+}
+
+// The ping side, lockstep (--period-us 0) or real time. `write(step, vehicle)`
+// writes VehicleState `step` of `vehicle`. Writes a.out (CSV
+// step,vehicle,rtt_ns without the warm-up) and a.out.json.
+template <class WriteFn>
+int ping_loop(const Args& a, std::size_t n, double matched_s, PingState& st, WriteFn write, const char* prog) {
+  const std::uint64_t total = static_cast<std::uint64_t>(a.samples + a.warmup);
+  {
+    std::lock_guard<std::mutex> l(st.mu);
+    st.n = n;
+    st.answered.assign(n, 0);
+    st.rtt_ns.assign(static_cast<std::size_t>(total) * n, 0);
+  }
+  std::int64_t t_start = now_ns();
+  double late_fraction = -1.0;  // real time only
+  if (a.period_us > 0) {
+    late_fraction = realtime_rounds(a, n, st, write);
+  } else if (const int rc = lockstep_rounds(a, n, st, write, prog, t_start); rc != 0) {
+    return rc;
   }
   const double wall_s = static_cast<double>(now_ns() - t_start) * 1e-9;
   FILE* f = a.out.empty() ? stdout : std::fopen(a.out.c_str(), "w");

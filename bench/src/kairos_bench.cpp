@@ -430,10 +430,9 @@ int cmd_latency(const LatencyOptions& o_in) {
 
 // ================================================================ scale ====
 
-// The bare lockstep prototype (kairos-bench-raw-<vendor> ping --vehicles N
-// and N pong processes): its real-time factor at dt = 1 ms and match time.
-// The bare prototype at N (vendor API, N pong processes): lockstep when
-// period_us == 0, else real time with one step per period_us.
+// The bare prototype (kairos-bench-raw-<vendor> ping --vehicles N and N pong
+// processes): lockstep when period_us == 0 (its real-time factor at dt = 1 ms
+// and match time), else real time with one step per period_us (late fraction).
 json raw_baseline(const std::string& dds, const std::string& bin, int n, long steps, long period_us, double timeout_s,
                   const std::string& dir) {
   kb::make_dirs(dir);

@@ -121,7 +121,7 @@ class WriterImpl {
   // Blocks until every matched reliable reader acknowledged all samples
   // written so far; false on timeout.
   virtual bool wait_for_acks(std::chrono::nanoseconds timeout) = 0;
-  // Asserts this writer's liveliness (MANUAL_BY_TOPIC profiles; no-op effect otherwise).
+  // Asserts this writer's liveliness; for the MANUAL_BY_TOPIC profile (Status) only.
   virtual void assert_liveliness() = 0;
 };
 
