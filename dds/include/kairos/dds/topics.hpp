@@ -1,0 +1,49 @@
+// Every kairos topic, declared once: its name, its message type and its QoS
+// profile. Nodes, tools and tests create endpoints only through these, so a
+// topic's name or QoS cannot differ between the process that writes it and
+// the one that reads it.
+//
+//   auto w = topics::vehicle_state(3).writer(*participant);   // kairos/vehicle/3/state, State
+//   auto r = topics::kPlan.reader(*participant);              // kairos/plan, Plan
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "kairos/dds/dds.hpp"
+
+namespace kairos::dds {
+
+// A topic: a name, the message type T carried on it and its QoS profile.
+template <class T>
+struct Topic {
+  using Message = T;
+  std::string name;
+  QosProfile qos;
+
+  Writer<T> writer(Participant& p) const { return p.create_writer<T>(name, qos); }
+  Reader<T> reader(Participant& p) const { return p.create_reader<T>(name, qos); }
+};
+
+namespace topics {
+
+// planner -> agents (and the sim, which records what was flown)
+inline const Topic<msg::Plan> kPlan{"kairos/plan", QosProfile::Plan};
+// sim -> planner, monitors: true states, low rate, chunks of 32 vehicles
+inline const Topic<msg::SwarmState> kSwarm{"kairos/swarm", QosProfile::Swarm};
+// agents -> sim, planner, launcher: phase, health, liveliness
+inline const Topic<msg::AgentStatus> kStatus{"kairos/status", QosProfile::Status};
+
+// Per-vehicle prefix "kairos/vehicle/<id>", so each agent's traffic stays O(1) in N.
+inline std::string vehicle_prefix(std::uint32_t id) { return "kairos/vehicle/" + std::to_string(id); }
+// sim -> agent <id>: the measured state of step k
+inline Topic<msg::VehicleState> vehicle_state(std::uint32_t id) {
+  return {vehicle_prefix(id) + "/state", QosProfile::State};
+}
+// agent <id> -> sim: the command answering step k
+inline Topic<msg::Command> vehicle_command(std::uint32_t id) {
+  return {vehicle_prefix(id) + "/command", QosProfile::Command};
+}
+
+}  // namespace topics
+}  // namespace kairos::dds
