@@ -75,10 +75,10 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
   std::vector<core::Command> commands(rs.agents);
   const auto t_start = std::chrono::steady_clock::now();
   auto t_progress = t_start;
-  std::string exit_reason = "completed";
+  record::ExitReason exit_reason = record::ExitReason::kCompleted;
   for (std::uint64_t k = 0; k <= rs.steps; ++k) {
     if (stop.load(std::memory_order_relaxed)) {
-      exit_reason = "interrupted";
+      exit_reason = record::ExitReason::kInterrupted;
       break;
     }
     const double t = world.time_s();
@@ -116,12 +116,12 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
   info.t_b_s = s.t_b_s();
   info.exit_reason = exit_reason;
   std::string why;
-  info.success = exit_reason == "completed" && record::meets(m, s.success, &why);
-  info.failure = exit_reason == "completed" ? why : "interrupted before the end";
+  info.success = exit_reason == record::ExitReason::kCompleted && record::meets(m, s.success, &why);
+  info.failure = exit_reason == record::ExitReason::kCompleted ? why : "interrupted before the end";
   record::write_metrics_json(o.out_dir + "/metrics.json", info, m);
   if (o.plot) render_plot(o.out_dir);
 
-  if (exit_reason == "interrupted") return kExitInterrupted;
+  if (exit_reason == record::ExitReason::kInterrupted) return kExitInterrupted;
   return info.success ? kExitOk : kExitCriteria;
 }
 

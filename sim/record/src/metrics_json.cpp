@@ -11,7 +11,37 @@ namespace kairos::record {
 namespace {
 // JSON has no infinity: unmeasured figures are written as null.
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+void put_age(nlohmann::json& o, const CommandAge& a) {
+  o["command_age_p50_steps"] = a.p50_steps;
+  o["command_age_p99_steps"] = a.p99_steps;
+  o["command_age_max_steps"] = a.max_steps;
+}
+
+void put_transport(nlohmann::json& j, const TransportMetrics& t) {
+  j["time_to_start_s"] = t.time_to_start_s;
+  j["command_rtt_p50_us"] = t.command_rtt_p50_us;
+  j["command_rtt_p99_us"] = t.command_rtt_p99_us;
+  j["command_rtt_max_us"] = t.command_rtt_max_us;
+  if (!t.realtime) return;
+  const TransportMetrics::Realtime& r = *t.realtime;
+  j["rate"] = r.rate;
+  j["realtime_overruns"] = r.overruns;
+  j["realtime_slip_s"] = r.slip_s;
+  put_age(j, r.age);
+  nlohmann::json h = nlohmann::json::object();  // age [steps] -> count
+  for (const auto& [age, count] : r.age_histogram) h[std::to_string(age)] = count;
+  j["command_age_histogram"] = h;
+}
 }  // namespace
+
+const char* to_string(ExitReason r) {
+  switch (r) {
+    case ExitReason::kCompleted: return "completed";
+    case ExitReason::kInterrupted: return "interrupted";
+  }
+  return "completed";
+}
 
 void write_metrics_json(const std::string& path, const RunInfo& info, const RunMetrics& m) {
   nlohmann::json j;
@@ -32,7 +62,7 @@ void write_metrics_json(const std::string& path, const RunInfo& info, const RunM
   j["planned_min_separation_m"] = num(info.planned_min_separation_m);
   j["success"] = info.success;
   j["failure"] = info.failure;
-  j["exit_reason"] = info.exit_reason;
+  j["exit_reason"] = to_string(info.exit_reason);
   nlohmann::json vs = nlohmann::json::array();
   for (const VehicleMetrics& v : m.vehicles) {
     nlohmann::json o;
@@ -55,9 +85,12 @@ void write_metrics_json(const std::string& path, const RunInfo& info, const RunM
     o["lost"] = v.lost;
     o["lost_reason"] = v.lost_reason;
     o["lost_at_s"] = v.lost ? nlohmann::json(v.lost_at_s) : nlohmann::json(nullptr);
+    if (m.transport && m.transport->realtime && v.id < m.transport->realtime->vehicle_age.size())
+      put_age(o, m.transport->realtime->vehicle_age[v.id]);
     vs.push_back(o);
   }
   j["vehicles"] = vs;
+  if (m.transport) put_transport(j, *m.transport);
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp);

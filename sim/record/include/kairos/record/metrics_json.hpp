@@ -8,6 +8,14 @@
 
 namespace kairos::record {
 
+/// Why a run stopped.
+enum class ExitReason {
+  kCompleted,    ///< every step was flown
+  kInterrupted,  ///< SIGINT/SIGTERM before the end (or before the start)
+};
+/// The metrics.json spelling: "completed", "interrupted".
+const char* to_string(ExitReason r);
+
 struct RunInfo {
   std::string scenario;
   std::uint64_t seed = 0;
@@ -21,7 +29,7 @@ struct RunInfo {
   double t_b_s = 0.0;
   bool success = false;
   std::string failure;  ///< why success is false ("" when it is true)
-  std::string exit_reason = "completed";
+  ExitReason exit_reason = ExitReason::kCompleted;
 };
 
 /// Writes metrics.json (atomically: a temporary file renamed into place).

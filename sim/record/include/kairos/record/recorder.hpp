@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,12 +46,33 @@ struct VehicleMetrics {
   double lost_at_s = -1.0;
 };
 
+/// Percentiles of a command age distribution [steps] (real-time runs).
+struct CommandAge {
+  double p50_steps = 0.0, p99_steps = 0.0, max_steps = 0.0;
+};
+
+/// Figures of the distributed sim's transport (absent in process).
+struct TransportMetrics {
+  double time_to_start_s = 0.0;  ///< sim start until every agent matched, planned and flying
+  double command_rtt_p50_us = 0.0, command_rtt_p99_us = 0.0, command_rtt_max_us = 0.0;  ///< state written -> command received
+  struct Realtime {
+    double rate = 1.0;             ///< sim seconds per wall second
+    std::uint64_t overruns = 0;    ///< ticks started more than one period late
+    double slip_s = 0.0;           ///< how far the wall-clock origin moved (CPU starvation)
+    CommandAge age;                ///< every vehicle's command ages together
+    std::vector<CommandAge> vehicle_age;         ///< per vehicle (index = id)
+    std::map<std::size_t, std::uint64_t> age_histogram;  ///< age [steps] -> count (non-zero bins; the last bin means ">=")
+  };
+  std::optional<Realtime> realtime;  ///< real-time runs only
+};
+
 struct RunMetrics {
   std::vector<VehicleMetrics> vehicles;
   double min_separation_m = kUnlimited;
   double min_separation_t_s = 0.0;
   double sim_s = 0.0;
   std::uint64_t steps = 0;
+  std::optional<TransportMetrics> transport;  ///< set by the distributed sim
 };
 
 struct RecorderOptions {

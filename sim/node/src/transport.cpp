@@ -1,0 +1,207 @@
+#include "transport.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+#include "kairos/dds/topics.hpp"
+#include "kairos/node/common.hpp"
+#include "kairos/wire/wire.hpp"
+
+namespace kairos::sim_node {
+
+namespace msg = dds::msg;
+using namespace std::chrono_literals;
+
+namespace {
+std::string id_list(const std::vector<std::size_t>& ids) {
+  std::string s;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (i == 8 && ids.size() > 10) return s + ", ... (" + std::to_string(ids.size()) + " in all)";
+    s += (i ? "," : "") + std::to_string(ids[i]);
+  }
+  return s;
+}
+const char* phase_name(std::uint8_t p) {
+  switch (p) {
+    case msg::AgentStatus::kStarting: return "starting";
+    case msg::AgentStatus::kWaitingPlan: return "waiting_plan";
+    case msg::AgentStatus::kFlying: return "flying";
+    case msg::AgentStatus::kDone: return "done";
+    default: return "error";
+  }
+}
+}  // namespace
+
+Offer offer(CommandSlot& slot, std::uint32_t id, const msg::Command& c, std::int64_t recv_ns) {
+  if (c.id != id) return Offer::kForeign;
+  if (slot.has && c.step < slot.cmd.step) return Offer::kOlder;  // keep the newest
+  slot.has = true;
+  slot.cmd = c;
+  slot.recv_ns = recv_ns;
+  return Offer::kAnswer;
+}
+
+Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s)
+    : n_(vehicles), domain_(domain), dt_s_(dt_s), slots_(vehicles), agents_(vehicles), awaiting_(vehicles, 0) {
+  dds::ParticipantOptions po;
+  po.name = "kairos-sim";
+  p_ = dds::make_participant(vendor, domain, po);
+  swarm_w_ = dds::topics::kSwarm.writer(*p_);
+  plan_r_ = dds::topics::kPlan.reader(*p_);
+  status_r_ = dds::topics::kStatus.reader(*p_);
+  state_w_.reserve(n_);
+  cmd_r_.reserve(n_);  // never reallocated: the listeners below index into it
+  for (std::size_t i = 0; i < n_; ++i) {
+    const auto id = static_cast<std::uint32_t>(i);
+    state_w_.push_back(dds::topics::vehicle_state(id).writer(*p_));
+    cmd_r_.push_back(dds::topics::vehicle_command(id).reader(*p_));
+  }
+  for (std::size_t i = 0; i < n_; ++i) {
+    cmd_r_[i].on_data([this, i] {
+      bool last_answer = false;
+      {
+        std::lock_guard<std::mutex> l(mu_);
+        while (auto c = cmd_r_[i].take_one()) {
+          if (offer(slots_[i], static_cast<std::uint32_t>(i), *c, dds::monotonic_ns()) != Offer::kAnswer) continue;
+          if (c->step == awaited_step_ && awaiting_[i]) {
+            awaiting_[i] = 0;
+            if (--awaiting_left_ == 0) last_answer = true;
+          }
+        }
+      }
+      if (last_answer) cv_.notify_one();
+    });
+  }
+  status_r_.on_data([this] {
+    std::lock_guard<std::mutex> l(mu_);
+    while (auto st = status_r_.take_one()) {
+      if (st->id >= n_) continue;
+      AgentSeen& a = agents_[st->id];
+      a.seen = true;
+      a.phase = st->phase;
+      a.note = st->note_str();
+    }
+  });
+  status_r_.on_liveliness([this](const dds::LivelinessStatus& ls) {
+    if (std::getenv("KAIROS_SIM_DEBUG"))
+      std::fprintf(stderr, "kairos-sim: [%.3f s] liveliness alive=%d not_alive=%d (changes %+d %+d)\n", node::uptime_s(),
+                   ls.alive_count, ls.not_alive_count, ls.alive_count_change, ls.not_alive_count_change);
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      alive_writers_ = ls.alive_count;
+      // Cyclone reports a dead writer as not alive; Fast DDS as one alive writer fewer.
+      if (ls.not_alive_count_change > 0 || ls.alive_count_change < 0) last_loss_ns_ = dds::monotonic_ns();
+    }
+    cv_.notify_all();
+  });
+}
+
+Transport::~Transport() {
+  for (auto& r : cmd_r_) r.on_data({});
+  if (status_r_) {
+    status_r_.on_data({});
+    status_r_.on_liveliness({});
+  }
+}
+
+bool Transport::done(std::size_t i) const { return agents_[i].seen && agents_[i].phase == msg::AgentStatus::kDone; }
+
+void Transport::await(std::uint64_t k, const std::vector<char>& awaiting) {
+  awaited_step_ = k;
+  awaiting_left_ = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    awaiting_[i] = k != kNoStep && awaiting[i];
+    awaiting_left_ += awaiting_[i] ? 1 : 0;
+  }
+}
+
+void Transport::wait(std::unique_lock<std::mutex>& l, std::int64_t timeout_ns) {
+  cv_.wait_for(l, std::chrono::nanoseconds(timeout_ns));
+}
+
+void Transport::publish_swarm(std::uint64_t k, const std::vector<core::VehicleState>& truth, const std::vector<char>& live) {
+  const double t = static_cast<double>(k) * dt_s_;
+  const std::size_t chunks = wire::swarm_chunks(n_);
+  for (std::size_t c = 0; c < chunks; ++c) swarm_w_.write(wire::to_swarm_chunk(static_cast<std::uint32_t>(c), k, t, truth, live));
+}
+
+void Transport::publish_states(std::uint64_t k, const std::vector<core::VehicleState>& measured, const std::vector<char>& to) {
+  const double t = static_cast<double>(k) * dt_s_;
+  for (std::size_t i = 0; i < n_; ++i)
+    if (to[i]) state_w_[i].write(wire::to_msg(static_cast<std::uint32_t>(i), k, t, measured[i], dds::monotonic_ns()));
+}
+
+int Transport::start(const std::vector<core::VehicleState>& truth, double timeout_s, const std::atomic<bool>& stop,
+                     std::vector<msg::Plan>& plans) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto deadline = t0 + std::chrono::duration<double>(timeout_s);
+  auto next_swarm = t0;
+  const std::vector<char> all(n_, 1);
+  std::vector<char> have_plan(n_, 0);
+  plans.assign(n_, msg::Plan{});
+  for (;;) {
+    if (stop.load()) return node::kExitInterrupted;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_swarm) {
+      publish_swarm(0, truth, all);  // the planner plans from exactly these (true) initial states
+      next_swarm += 100ms;
+    }
+    while (auto pl = plan_r_.take_one()) {
+      if (pl->n_vehicles != n_) {
+        std::fprintf(stderr, "kairos-sim: the plan is for %u vehicles but this sim runs --agents %zu (use the same N everywhere)\n",
+                     pl->n_vehicles, n_);
+        return node::kExitUsage;
+      }
+      if (pl->vehicle_id < n_) {
+        plans[pl->vehicle_id] = *pl;
+        have_plan[pl->vehicle_id] = 1;
+      }
+    }
+    std::vector<std::size_t> no_plan, not_ready, unmatched, failed;
+    std::string failed_notes;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      for (std::size_t i = 0; i < n_; ++i) {
+        if (!have_plan[i]) no_plan.push_back(i);
+        const AgentSeen& a = agents_[i];
+        if (a.seen && a.phase == msg::AgentStatus::kError) {
+          failed.push_back(i);
+          failed_notes += " [" + std::to_string(i) + ": " + a.note + "]";
+        } else if (!a.seen || a.phase < msg::AgentStatus::kFlying) {
+          not_ready.push_back(i);
+        }
+      }
+    }
+    for (std::size_t i = 0; i < n_; ++i)
+      if (state_w_[i].matched_count() < 1 || cmd_r_[i].matched_count() < 1) unmatched.push_back(i);
+    if (!failed.empty()) {
+      std::fprintf(stderr, "kairos-sim: agent(s) %s reported an error:%s\n", id_list(failed).c_str(), failed_notes.c_str());
+      return node::kExitMiddleware;
+    }
+    if (no_plan.empty() && not_ready.empty() && unmatched.empty()) break;
+    if (now >= deadline) {
+      std::string why;
+      if (!no_plan.empty()) why += " no plan for vehicle(s) " + id_list(no_plan) + " (is kairos-planner running?);";
+      if (!not_ready.empty()) {
+        why += " agent(s) not ready:";
+        std::lock_guard<std::mutex> l(mu_);
+        for (std::size_t j = 0; j < not_ready.size() && j < 10; ++j) {
+          const AgentSeen& a = agents_[not_ready[j]];
+          why += (j ? ", " : " ") + std::to_string(not_ready[j]) + (a.seen ? std::string(" (") + phase_name(a.phase) + ")" : " (never seen)");
+        }
+        why += ";";
+      }
+      if (!unmatched.empty()) why += " state/command topics of vehicle(s) " + id_list(unmatched) + " not matched;";
+      why.pop_back();
+      std::fprintf(stderr, "kairos-sim: start timeout after %.0f s on domain %d:%s\n", timeout_s, domain_, why.c_str());
+      return node::kExitMiddleware;
+    }
+    plan_r_.wait_for_data(10ms);
+  }
+  std::lock_guard<std::mutex> l(mu_);
+  alive_writers_ = status_r_.liveliness().alive_count;
+  return -1;
+}
+
+}  // namespace kairos::sim_node

@@ -1,0 +1,106 @@
+// The sim's side of the wire: every endpoint (through dds/topics.hpp), the
+// listeners that fill the command slots and the agents' status, and the start
+// handshake. Knows nothing of physics, recording or which vehicle is lost:
+// the sim node passes in which vehicles to send states to.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "kairos/core/state.hpp"
+#include "kairos/dds/dds.hpp"
+
+namespace kairos::sim_node {
+
+/// The newest command of one vehicle that answers a step (kept by the listener).
+struct CommandSlot {
+  bool has = false;
+  dds::msg::Command cmd{};
+  std::int64_t recv_ns = 0;  ///< monotonic receive time
+};
+
+/// What one command sample read on vehicle `id`'s topic is to the sim.
+enum class Offer {
+  kAnswer,   ///< answers its step: it becomes the slot's command
+  kOlder,    ///< older than the slot's command (a repeat, or overtaken)
+  kForeign,  ///< names another vehicle
+};
+/// The one place that decides whether a sample answers a step; on kAnswer
+/// the slot holds it afterwards.
+Offer offer(CommandSlot& slot, std::uint32_t id, const dds::msg::Command& c, std::int64_t recv_ns);
+
+class Transport {
+ public:
+  static constexpr std::uint64_t kNoStep = ~0ull;
+
+  Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s);
+  ~Transport();
+  Transport(const Transport&) = delete;
+  Transport& operator=(const Transport&) = delete;
+
+  /// The start handshake: publishes the initial true states (the planner
+  /// plans from them) until every vehicle has a plan, its agent reports
+  /// flying and its state and command topics are matched. -1 when ready
+  /// (the plans in `plans`, by vehicle id), else the exit code, after a
+  /// one-line reason on stderr.
+  int start(const std::vector<core::VehicleState>& truth, double timeout_s, const std::atomic<bool>& stop,
+            std::vector<dds::msg::Plan>& plans);
+
+  /// State k (measured) to every vehicle i with to[i] set; stamped with the
+  /// write time (the round trip is measured against it).
+  void publish_states(std::uint64_t k, const std::vector<core::VehicleState>& measured, const std::vector<char>& to);
+  /// True states of step k, live flags per vehicle, in chunks.
+  void publish_swarm(std::uint64_t k, const std::vector<core::VehicleState>& truth, const std::vector<char>& live);
+
+  // --- guarded by mutex(): the listeners fill these ---
+  std::mutex& mutex() { return mu_; }
+  const CommandSlot& slot(std::size_t i) const { return slots_[i]; }
+  /// The agent reported it is done.
+  bool done(std::size_t i) const;
+  int alive_writers() const { return alive_writers_; }
+  /// When a liveliness loss was last reported (kNever: none).
+  std::int64_t last_loss_ns() const { return last_loss_ns_; }
+  /// Lockstep: wake wait() once every vehicle i with awaiting[i] set has
+  /// answered step k (one wake-up, not one per command); kNoStep: never.
+  void await(std::uint64_t k, const std::vector<char>& awaiting);
+  /// Blocks (the lock released) until woken (await, a liveliness change) or
+  /// for at most `timeout_ns`.
+  void wait(std::unique_lock<std::mutex>& l, std::int64_t timeout_ns);
+
+  static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::min();
+
+ private:
+  struct AgentSeen {
+    bool seen = false;
+    std::uint8_t phase = 0;
+    std::string note;
+  };
+
+  std::size_t n_;
+  int domain_;
+  double dt_s_;
+  std::unique_ptr<dds::Participant> p_;
+  std::vector<dds::Writer<dds::msg::VehicleState>> state_w_;
+  std::vector<dds::Reader<dds::msg::Command>> cmd_r_;
+  dds::Reader<dds::msg::Plan> plan_r_;
+  dds::Writer<dds::msg::SwarmState> swarm_w_;
+  dds::Reader<dds::msg::AgentStatus> status_r_;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::vector<CommandSlot> slots_;
+  std::vector<AgentSeen> agents_;
+  int alive_writers_ = 0;
+  std::int64_t last_loss_ns_ = kNever;
+  std::uint64_t awaited_step_ = kNoStep;
+  std::vector<char> awaiting_;  // vehicles whose answer to awaited_step_ is still to come
+  std::size_t awaiting_left_ = 0;
+};
+
+}  // namespace kairos::sim_node
