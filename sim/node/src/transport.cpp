@@ -33,15 +33,6 @@ const char* phase_name(std::uint8_t p) {
 }
 }  // namespace
 
-Offer offer(CommandSlot& slot, std::uint32_t id, const msg::Command& c, std::int64_t recv_ns) {
-  if (c.id != id) return Offer::kForeign;
-  if (slot.has && c.step < slot.cmd.step) return Offer::kOlder;  // keep the newest
-  slot.has = true;
-  slot.cmd = c;
-  slot.recv_ns = recv_ns;
-  return Offer::kAnswer;
-}
-
 Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s)
     : n_(vehicles), domain_(domain), dt_s_(dt_s), slots_(vehicles), agents_(vehicles), awaiting_(vehicles, 0) {
   dds::ParticipantOptions po;

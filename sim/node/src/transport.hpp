@@ -15,25 +15,9 @@
 
 #include "kairos/core/state.hpp"
 #include "kairos/dds/dds.hpp"
+#include "command_slot.hpp"
 
 namespace kairos::sim_node {
-
-/// The newest command of one vehicle that answers a step (kept by the listener).
-struct CommandSlot {
-  bool has = false;
-  dds::msg::Command cmd{};
-  std::int64_t recv_ns = 0;  ///< monotonic receive time
-};
-
-/// What one command sample read on vehicle `id`'s topic is to the sim.
-enum class Offer {
-  kAnswer,   ///< answers its step: it becomes the slot's command
-  kOlder,    ///< older than the slot's command (a repeat, or overtaken)
-  kForeign,  ///< names another vehicle
-};
-/// The one place that decides whether a sample answers a step; on kAnswer
-/// the slot holds it afterwards.
-Offer offer(CommandSlot& slot, std::uint32_t id, const dds::msg::Command& c, std::int64_t recv_ns);
 
 class Transport {
  public:
