@@ -63,7 +63,12 @@ struct Args {
   int peers = 2;
   bool expect_all = false;
   bool handshake = false;
+  bool prime = false;
 };
+
+// --prime: indices of the samples that open the reliable session, above every
+// stream index (Plan carries its index in a 32-bit field).
+constexpr std::uint64_t kPrimeBase = 0xFFFF0000u;
 
 kd::QosProfile default_qos(kd::TopicType t) {
   switch (t) {
@@ -98,6 +103,24 @@ template <class T> int run_writer(kd::Participant& p, const Args& a, kd::QosProf
     }
     if (!got) {
       std::fprintf(stderr, "probe writer: --handshake: the reader did not report a match within %d ms\n", a.timeout_ms);
+      return kTimeout;
+    }
+  }
+  if (a.prime && kd::qos_spec(q).reliable) {
+    // Open the reliable session before the stream: a Cyclone reader accepts
+    // data from a non-Cyclone writer before that writer's first heartbeat, and
+    // on that heartbeat skips to its lastSN, so a sample lost before it is
+    // never repaired (docs/dds.md, "Reliability across vendors"). Cyclone
+    // acknowledges only after a heartbeat, so once one priming sample is
+    // acknowledged every later sample is covered by NACK and repair.
+    bool acked = false;
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    for (std::uint64_t j = 0; !g_stop && !acked && std::chrono::steady_clock::now() < end; ++j) {
+      w.write(kd::pattern::make<T>(kPrimeBase + j, a.keys));
+      acked = w.wait_for_acks(std::min<std::chrono::nanoseconds>(1s, end - std::chrono::steady_clock::now()));
+    }
+    if (!acked) {
+      std::fprintf(stderr, "probe writer: --prime: no acknowledgement of a priming sample within %d ms\n", a.timeout_ms);
       return kTimeout;
     }
   }
@@ -161,6 +184,7 @@ template <class T> int run_reader(kd::Participant& p, const Args& a, kd::QosProf
         return kMismatch;
       }
       const std::uint64_t idx = kd::pattern::index_of(*s);
+      if (a.prime && idx >= kPrimeBase) continue;  // opened the session; may or may not arrive
       const std::uint32_t key = static_cast<std::uint32_t>(idx % a.keys);
       auto it = next.find(key);
       // Per instance the indices must increase (by `keys` with --expect-all);
@@ -235,6 +259,8 @@ int run_discover(kd::Participant& p, const Args& a, kd::QosProfile q) {
     while (auto s = r.take_one())
       if (s->phase == kd::msg::AgentStatus::kDone) done_peers.insert(s->id);
     if (done && static_cast<int>(done_peers.size()) >= a.peers) {
+      std::printf("discover: all %d peers done\n", a.peers);
+      std::fflush(stdout);
       w.wait_for_acks(std::chrono::milliseconds(2000));
       std::this_thread::sleep_for(std::chrono::milliseconds(a.linger_ms));
       return kOk;
@@ -278,11 +304,19 @@ int main(int argc, char** argv) {
   app.add_flag("--expect-all", a.expect_all, "reader: every sample, in order, none lost");
   app.add_flag("--handshake", a.handshake,
                "writer and reader: write only once the reader has matched the writer (it says so on <topic>/ready)");
+  app.add_flag("--prime", a.prime,
+               "writer and reader: before the stream, write priming samples until one is acknowledged (the reliable "
+               "session is open); the reader ignores them");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : kUsage;
+  }
+  if (a.prime && a.count >= kPrimeBase) {
+    std::fprintf(stderr, "kairos-dds-probe: --prime needs --count < %" PRIu64 " (higher indices mark priming samples)\n",
+                 kPrimeBase);
+    return kUsage;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -10,12 +10,14 @@
 #include <atomic>
 #include <cinttypes>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -387,15 +389,38 @@ TEST(Conformance, CleanShutdownLeavesNoShm) {
 // 7. 64 participants (separate processes) on one host and domain all discover each
 // other, each within 30 s of its own start (8-14 s on an idle 2-CPU host; the
 // work grows as N^2 and the test runs RUN_SERIAL, but other load still slows it).
+//
+// Fast DDS 2.9 as Debian builds it (assertions on) may abort a participant
+// while its peers leave: a race between a remote participant's lease timer
+// and the removal of that participant (docs/dds.md, "Reliability across
+// vendors"; tests/dds/repro/discovery64.sh). A probe that had already matched
+// all others (the property under test) and then died of exactly that
+// assertion is reported as a vendor failure and not counted; any other exit
+// fails the test.
+namespace {
+bool fastdds_lease_race_abort(const Child& k, std::optional<int> rc) {
+  if (vendor() != kd::Vendor::FastDds || rc != std::optional<int>(128 + SIGABRT)) return false;
+  const std::string out = k.output();
+  return out.find("discover matched=") != std::string::npos &&
+         out.find("check_remote_participant_liveliness") != std::string::npos &&
+         out.find("Assertion `GUID_t::unknown() != remote_participant->m_guid' failed") != std::string::npos;
+}
+}  // namespace
+
 TEST(Conformance, SixtyFourParticipantsDiscover) {
   const int d = domain(6);
   constexpr int kN = 64;
   std::vector<std::unique_ptr<Child>> kids;
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < kN; ++i)
-    kids.push_back(std::make_unique<Child>(probe_args(
-        d, {"--role", "discover", "--peers", std::to_string(kN), "--timeout-ms", "30000", "--linger-ms", "200"})));
-  int ok = 0;
+  for (int i = 0; i < kN; ++i) {
+    // Through sh so that stderr (where an assertion is printed) joins stdout.
+    std::vector<std::string> argv{"/bin/sh", "-c", "exec \"$0\" \"$@\" 2>&1"};
+    const auto probe = probe_args(
+        d, {"--role", "discover", "--peers", std::to_string(kN), "--timeout-ms", "30000", "--linger-ms", "200"});
+    argv.insert(argv.end(), probe.begin(), probe.end());
+    kids.push_back(std::make_unique<Child>(argv));
+  }
+  int ok = 0, vendor_aborts = 0;
   double max_ms = 0.0;
   std::string failures;
   for (auto& k : kids) {
@@ -405,13 +430,22 @@ TEST(Conformance, SixtyFourParticipantsDiscover) {
   const double all_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   for (auto& k : kids) {
     const auto rc = k->wait(70s);
-    if (rc == std::optional<int>(0)) ++ok;
-    else failures += "pid " + std::to_string(k->pid()) + " rc " + (rc ? std::to_string(*rc) : "hung") + "; ";
+    if (rc == std::optional<int>(0)) {
+      ++ok;
+    } else if (fastdds_lease_race_abort(*k, rc)) {
+      ++vendor_aborts;
+      std::printf("[%s] pid %d matched all others, then aborted in Fast DDS's lease check "
+                  "(vendor race, docs/dds.md)\n", vendor_name().c_str(), static_cast<int>(k->pid()));
+    } else {
+      failures += "pid " + std::to_string(k->pid()) + " rc " + (rc ? std::to_string(*rc) : "hung") + ": " +
+                  k->output().substr(k->output().size() > 300 ? k->output().size() - 300 : 0) + "; ";
+    }
   }
-  std::printf("[%s] %d participants: %d saw all %d others; slowest participant %.0f ms after its start, "
+  std::printf("[%s] %d participants: %d saw all %d others and exited cleanly, %d saw all and then hit the "
+              "Fast DDS lease-check assertion; slowest participant %.0f ms after its start, "
               "all done %.0f ms after the first spawn\n",
-              vendor_name().c_str(), kN, ok, kN - 1, max_ms, all_ms);
-  EXPECT_EQ(ok, kN) << failures;
+              vendor_name().c_str(), kN, ok, kN - 1, vendor_aborts, max_ms, all_ms);
+  EXPECT_EQ(ok + vendor_aborts, kN) << failures;
 }
 
 // 8. Same-vendor time from process start to first sample <= 200 ms.

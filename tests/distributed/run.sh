@@ -159,7 +159,11 @@ octet_of() { case $1 in a0) echo 1 ;; plain) echo 2 ;; zero) echo 3 ;; imp) echo
 # ---------------------------------------------------------------------------
 # Probe writer in namespace a0, reader in a1; with `impaired` a relay on a1's
 # link adds 5 ms one-way and 1 % loss each way. Reliable keep-all (stream
-# QoS), 1000 samples at 1 kHz: the reader must get every one, in order.
+# QoS), 1000 samples at 1 kHz: once the reliable session is open (--prime: the
+# reader has acknowledged a priming sample), the reader must get every sample,
+# in order. Without --prime a Cyclone reader may skip samples of a Fast DDS
+# writer lost before that writer's first heartbeat (docs/dds.md, "Reliability
+# across vendors"; tests/dds/repro/stream-loss.sh).
 case_probe() {
   local wv=$1 rv=$2 mode=$3 domain=${4:-7}
   need_bin kairos-dds-probe kairos-netem
@@ -173,20 +177,28 @@ case_probe() {
   local n=1000 t0 t1 rc_r=0 rc_w=0
   t0=$(date +%s.%N)
   kn_spawn reader "$(kn_ns a1)" 60 "$KN_BIN/kairos-dds-probe" --dds "$rv" --domain "$domain" --role reader \
-    --type state --qos stream --count $n --expect-all --handshake --timeout-ms 40000
+    --type state --qos stream --count $n --expect-all --handshake --prime --timeout-ms 40000
   kn_spawn writer "$(kn_ns a0)" 60 "$KN_BIN/kairos-dds-probe" --dds "$wv" --domain "$domain" --role writer \
-    --type state --qos stream --count $n --period-us 1000 --handshake --timeout-ms 40000
+    --type state --qos stream --count $n --period-us 1000 --handshake --prime --timeout-ms 40000
   kn_wait reader || rc_r=$?
   t1=$(date +%s.%N)
   kn_wait writer || rc_w=$?
   echo "probe $wv -> $rv ($mode): reader exit $rc_r, writer exit $rc_w," \
     "$(grep -h first_sample_ms "$KN_LOGDIR/reader.log" | head -1)," \
     "all $n samples in $(awk "BEGIN{printf \"%.2f\", $t1 - $t0}") s"
+  local relay="" lost_to_reader=0
   if [ "$mode" = impaired ]; then
-    kn_relay_stop a1 | sed 's/^/  relay: /'
+    relay=$(kn_relay_stop a1)
+    echo "$relay" | sed 's/^/  relay: /'
+    lost_to_reader=$(sed -n 's/.*exit b->a .*(loss=\([0-9]*\).*/\1/p' <<<"$relay")
   fi
   if [ $rc_r != 0 ] || [ $rc_w != 0 ]; then
     echo "--- reader log"; tail -20 "$KN_LOGDIR/reader.log"; echo "--- writer log"; tail -20 "$KN_LOGDIR/writer.log"
+    exit 1
+  fi
+  # The case is about repair: it proves nothing if no frame towards the reader was lost.
+  if [ "$mode" = impaired ] && ! [ "${lost_to_reader:-0}" -gt 0 ]; then
+    echo "FAIL: the relay dropped no frame towards the reader (loss=${lost_to_reader:-?}): nothing was repaired"
     exit 1
   fi
   echo "PASS"
