@@ -71,9 +71,10 @@ if [ "$ONE" != 0 ]; then
   kn_host_add a0 1
   kn_host_add a1 2 --delay "$DELAY" --loss "$LOSS" --seed "$SEED"
   if [ $CAPTURE = 1 ]; then
-    # ra-a1: what the reader receives (after the relay); rb-a1: what was sent to it.
-    kn_spawn cap-after "$KN_HUB" 120 tcpdump -i ra-a1 -U -s 0 -w "$ONE/after-relay.pcap" udp
-    kn_spawn cap-before "$KN_HUB" 120 tcpdump -i rb-a1 -U -s 0 -w "$ONE/before-relay.pcap" udp
+    # Inside the hosts (the relay's own ports stay untouched): the reader's eth0
+    # sees what survived the relay, the writer's eth0 what was sent.
+    kn_spawn cap-after "$(kn_ns a1)" 120 tcpdump -i eth0 -U -s 0 -w "$ONE/after-relay.pcap" udp
+    kn_spawn cap-before "$(kn_ns a0)" 120 tcpdump -i eth0 -U -s 0 -w "$ONE/before-relay.pcap" udp
     sleep 1
   fi
   envr=() envw=()
