@@ -1,4 +1,6 @@
 # kairos DDS layer.
+#   kairos_dds_msg      the plain message structs (messages.hpp), header only; their
+#                       field lists are generated from idl/kairos.idl at build time
 #   kairos_dds_api      vendor-neutral headers + code (messages, vendor/QoS tables, patterns)
 #   kairos_dds_cyclone  Cyclone DDS backend (dds/cyclone), links kairos_dds_api
 #   kairos_dds_fastdds  Fast DDS backend (dds/fastdds), links kairos_dds_api
@@ -10,12 +12,32 @@
 get_filename_component(_kairos_idl ${CMAKE_CURRENT_SOURCE_DIR}/../idl/kairos.idl ABSOLUTE)
 set(KAIROS_IDL_FILE ${_kairos_idl} CACHE INTERNAL "kairos wire contract")
 
+# The IDL's field lists as X-macros (kairos/dds/msg_fields.hpp): the only copy
+# of the fields on the C++ side. Regenerated whenever the IDL or the generator
+# changes; the file is rewritten only when its text changes.
+find_program(KAIROS_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(KAIROS_PYTHON3 NAMES python3 REQUIRED)
+set(KAIROS_MSG_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(KAIROS_MSG_FIELDS_HPP ${KAIROS_MSG_GEN_DIR}/kairos/dds/msg_fields.hpp)
+set(_kairos_msg_gen ${CMAKE_CURRENT_SOURCE_DIR}/../idl/gen_msg_fields.py)
+add_custom_command(
+  OUTPUT ${KAIROS_MSG_FIELDS_HPP}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${KAIROS_MSG_GEN_DIR}/kairos/dds
+  COMMAND ${KAIROS_PYTHON3} ${_kairos_msg_gen} ${KAIROS_IDL_FILE} ${KAIROS_MSG_FIELDS_HPP}
+  DEPENDS ${KAIROS_IDL_FILE} ${_kairos_msg_gen}
+  COMMENT "gen_msg_fields.py: field lists from kairos.idl"
+  VERBATIM)
+add_custom_target(kairos_msg_fields DEPENDS ${KAIROS_MSG_FIELDS_HPP})
+add_library(kairos_dds_msg INTERFACE)
+target_include_directories(kairos_dds_msg INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include ${KAIROS_MSG_GEN_DIR})
+add_dependencies(kairos_dds_msg kairos_msg_fields)
+
 add_library(kairos_dds_api STATIC
   src/vendor.cpp
   src/messages.cpp
   src/pattern.cpp)
 target_include_directories(kairos_dds_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(kairos_dds_api PUBLIC Threads::Threads)
+target_link_libraries(kairos_dds_api PUBLIC kairos_dds_msg Threads::Threads)
 # Linked into the executables and into every plugin (each keeps its own copy).
 set_target_properties(kairos_dds_api PROPERTIES POSITION_INDEPENDENT_CODE ON)
 kairos_warnings(kairos_dds_api)

@@ -4,8 +4,7 @@
 # so a state or a plan crosses the wire bit for bit.
 add_library(kairos_wire STATIC src/wire.cpp)
 target_include_directories(kairos_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# Only the header-only msg structs of the DDS API (messages.hpp); the
-# operator== helpers live in kairos_dds_api, which tests link themselves.
-target_include_directories(kairos_wire PUBLIC ${PROJECT_SOURCE_DIR}/dds/include)
-target_link_libraries(kairos_wire PUBLIC kairos_core kairos_plan)
+# Only the header-only msg structs of the DDS API (messages.hpp, kairos_dds_msg);
+# the operator== helpers live in kairos_dds_api, which tests link themselves.
+target_link_libraries(kairos_wire PUBLIC kairos_core kairos_plan kairos_dds_msg)
 kairos_warnings(kairos_wire)

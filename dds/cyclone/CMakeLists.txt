@@ -12,3 +12,10 @@ target_include_directories(kairos_dds_cyclone PRIVATE ${CMAKE_CURRENT_BINARY_DIR
 add_dependencies(kairos_dds_cyclone kairos_msg_cyclone_generate)
 target_link_libraries(kairos_dds_cyclone PUBLIC kairos_dds_api PRIVATE kairos_cyclone_types CycloneDDS::ddsc)
 kairos_warnings(kairos_dds_cyclone)
+
+# The conversions alone (src/cyclone_convert.hpp with the idlc types), for the
+# conversion test: no entity, no participant.
+add_library(kairos_cyclone_convert INTERFACE)
+target_include_directories(kairos_cyclone_convert INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR})
+add_dependencies(kairos_cyclone_convert kairos_msg_cyclone_generate)
+target_link_libraries(kairos_cyclone_convert INTERFACE kairos_dds_api kairos_cyclone_types CycloneDDS::ddsc)

@@ -49,3 +49,11 @@ if(_kairos_fastrtps_inc)
   target_include_directories(kairos_dds_fastdds SYSTEM PRIVATE ${_kairos_fastrtps_inc})
 endif()
 target_include_directories(kairos_dds_fastdds SYSTEM PRIVATE ${KAIROS_FASTDDS_GEN_DIR})
+
+# The conversions alone (src/fastdds_convert.hpp with the fastddsgen types),
+# for the conversion test: no entity, no participant.
+add_library(kairos_fastdds_convert INTERFACE)
+target_include_directories(kairos_fastdds_convert INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(kairos_fastdds_convert SYSTEM INTERFACE ${KAIROS_FASTDDS_GEN_DIR})
+add_dependencies(kairos_fastdds_convert kairos_fastdds_generate)
+target_link_libraries(kairos_fastdds_convert INTERFACE kairos_dds_api kairos_fastdds_types fastrtps fastcdr)

@@ -5,8 +5,12 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <functional>
 #include <random>
+#include <type_traits>
+#include <vector>
 
+#include "kairos/dds/pattern.hpp"
 #include "kairos/scenario/scenario.hpp"
 #include "kairos/wire/wire.hpp"
 
@@ -212,4 +216,98 @@ TEST(Wire, PlansFromSwarmStatesEqualInProcessPlans) {
       }
     }
   }
+}
+
+// ---- the field lists (generated from the IDL) drive equality and the pattern ----
+namespace {
+
+template <class T> struct IsStdArray : std::false_type {};
+template <class T, std::size_t N> struct IsStdArray<std::array<T, N>> : std::true_type {};
+
+// Calls leaf(path, x) for every scalar leaf x of m (message fields, array elements).
+template <class T, class Leaf> void for_each_leaf(T& x, const std::string& path, Leaf&& leaf) {
+  if constexpr (msg::kIsMessage<T>) {
+    msg::for_each_field(x, [&](auto field, auto& member) { for_each_leaf(member, path + "." + field.name, leaf); });
+  } else if constexpr (IsStdArray<T>::value) {
+    for (std::size_t i = 0; i < x.size(); ++i) for_each_leaf(x[i], path + "[" + std::to_string(i) + "]", leaf);
+  } else {
+    static_assert(std::is_arithmetic_v<T>);
+    leaf(path, x);
+  }
+}
+
+// Changes the k-th leaf of m to another value of its type; returns its path
+// ("" when m has fewer leaves).
+template <class T> std::string bump_leaf(T& m, std::size_t k) {
+  std::size_t i = 0;
+  std::string hit;
+  for_each_leaf(m, "", [&](const std::string& path, auto& x) {
+    if (i++ != k) return;
+    using U = std::decay_t<decltype(x)>;
+    if constexpr (std::is_same_v<U, bool>) x = !x;
+    else x = static_cast<U>(x + 1);
+    hit = path.substr(1);
+  });
+  return hit;
+}
+
+template <class T> std::size_t leaf_count() {
+  T m{};
+  std::size_t n = 0;
+  for_each_leaf(m, "", [&](const std::string&, auto&) { ++n; });
+  return n;
+}
+
+template <class T> void expect_every_leaf_matters(const char* what, std::size_t index_leaf) {
+  const T base = kairos::dds::pattern::make<T>(11);
+  ASSERT_EQ(kairos::dds::pattern::mismatch(base), "") << what;
+  const std::size_t n = leaf_count<T>();
+  ASSERT_GT(n, 0u);
+  for (std::size_t k = 0; k < n; ++k) {
+    T changed = base;
+    const std::string path = bump_leaf(changed, k);
+    EXPECT_FALSE(changed == base) << what << "." << path << ": equality misses this field";
+    EXPECT_TRUE(changed != base) << what << "." << path;
+    const std::string report = kairos::dds::pattern::mismatch(changed);
+    EXPECT_NE(report, "") << what << "." << path << ": the pattern check misses this field";
+    // Changing the index field selects another pattern sample: some field differs, not necessarily this one.
+    if (k != index_leaf) {
+      EXPECT_NE(report.find("field " + path + " "), std::string::npos) << report << " (changed " << path << ")";
+    }
+  }
+}
+
+}  // namespace
+
+TEST(WireFields, EqualityAndPatternSeeEveryField) {
+  // index_leaf: position of the field index_of() reads (step / plan_id).
+  expect_every_leaf_matters<msg::VehicleState>("VehicleState", 1);
+  expect_every_leaf_matters<msg::Command>("Command", 1);
+  expect_every_leaf_matters<msg::Plan>("Plan", 1);
+  expect_every_leaf_matters<msg::SwarmState>("SwarmState", 1);
+  expect_every_leaf_matters<msg::AgentStatus>("AgentStatus", 2);
+}
+
+TEST(WireFields, PatternGivesNeighbouringFieldsDistinctValues) {
+  // A conversion that swaps two adjacent fields of the same type is caught only
+  // if their pattern values differ: check every pair of adjacent double leaves.
+  auto p = kairos::dds::pattern::make<msg::Plan>(3);
+  std::vector<double> doubles;
+  msg::for_each_field(p, [&](auto, const auto& member) {
+    using M = std::decay_t<decltype(member)>;
+    if constexpr (std::is_same_v<M, double>) doubles.push_back(member);
+    if constexpr (std::is_same_v<M, std::array<double, 3>>) doubles.insert(doubles.end(), member.begin(), member.end());
+  });
+  ASSERT_GE(doubles.size(), 8u);
+  for (std::size_t i = 1; i < doubles.size(); ++i) EXPECT_NE(doubles[i], doubles[i - 1]) << "leaf " << i;
+}
+
+TEST(WireFields, CppDefaultsFromTheIdl) {
+  // "C++ default {1.0, 0.0, 0.0, 0.0}" in the IDL: a default state is a valid attitude.
+  EXPECT_EQ(msg::VehicleState{}.q_wb, (std::array<double, 4>{1.0, 0.0, 0.0, 0.0}));
+  EXPECT_EQ(msg::SwarmVehicle{}.q_wb, (std::array<double, 4>{1.0, 0.0, 0.0, 0.0}));
+  EXPECT_EQ(msg::Plan::kMaxPhases, 4u);
+  EXPECT_EQ(msg::SwarmState::kChunk, 32u);
+  EXPECT_EQ(msg::AgentStatus::kNoteLen, 64u);
+  EXPECT_EQ(msg::kFieldCount<msg::PlanPhase>, 13u);
 }

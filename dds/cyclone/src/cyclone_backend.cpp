@@ -21,7 +21,7 @@
 #include <mutex>
 #include <string>
 
-#include "kairos.h"  // idlc output (this backend's binary dir only)
+#include "cyclone_convert.hpp"
 #include "kairos/dds/backend.hpp"
 
 namespace kairos::dds::cyclone {
@@ -35,83 +35,6 @@ std::string rc_str(dds_return_t rc) { return dds_strretcode(rc); }
 
 dds_duration_t to_dds(std::chrono::nanoseconds d) {
   return d.count() <= 0 ? 0 : static_cast<dds_duration_t>(d.count());
-}
-
-// ---- conversions plain <-> generated -------------------------------------
-template <std::size_t N> void cp(double (&dst)[N], const std::array<double, N>& src) {
-  for (std::size_t i = 0; i < N; ++i) dst[i] = src[i];
-}
-template <std::size_t N> void cp(std::array<double, N>& dst, const double (&src)[N]) {
-  for (std::size_t i = 0; i < N; ++i) dst[i] = src[i];
-}
-
-void to_c(const msg::VehicleState& s, kairos_msg_VehicleState& c) {
-  c.id = s.id; c.step = s.step; c.t_s = s.t_s;
-  cp(c.p_w, s.p_w); cp(c.v_w, s.v_w); cp(c.q_wb, s.q_wb); cp(c.omega_b, s.omega_b);
-  c.stamp_ns = s.stamp_ns;
-}
-void from_c(const kairos_msg_VehicleState& c, msg::VehicleState& s) {
-  s.id = c.id; s.step = c.step; s.t_s = c.t_s;
-  cp(s.p_w, c.p_w); cp(s.v_w, c.v_w); cp(s.q_wb, c.q_wb); cp(s.omega_b, c.omega_b);
-  s.stamp_ns = c.stamp_ns;
-}
-void to_c(const msg::Command& s, kairos_msg_Command& c) {
-  c.id = s.id; c.step = s.step; c.thrust_n = s.thrust_n; cp(c.torque_b, s.torque_b);
-  c.state_stamp_ns = s.state_stamp_ns; c.stamp_ns = s.stamp_ns;
-}
-void from_c(const kairos_msg_Command& c, msg::Command& s) {
-  s.id = c.id; s.step = c.step; s.thrust_n = c.thrust_n; cp(s.torque_b, c.torque_b);
-  s.state_stamp_ns = c.state_stamp_ns; s.stamp_ns = c.stamp_ns;
-}
-void to_c(const msg::Phase& s, kairos_msg_PlanPhase& c) {
-  c.t_start_s = s.t_start_s; c.t_tbg_end_s = s.t_tbg_end_s;
-  cp(c.center_w, s.center_w); cp(c.axis_a_w, s.axis_a_w); cp(c.axis_b_w, s.axis_b_w);
-  c.radius_m = s.radius_m; c.radius_rate_mps = s.radius_rate_mps; c.rate_radps = s.rate_radps;
-  c.phase0_rad = s.phase0_rad; c.climb_mps = s.climb_mps; c.t_ref_s = s.t_ref_s; c.turns = s.turns;
-  c.ramp_s = s.ramp_s;
-}
-void from_c(const kairos_msg_PlanPhase& c, msg::Phase& s) {
-  s.t_start_s = c.t_start_s; s.t_tbg_end_s = c.t_tbg_end_s;
-  cp(s.center_w, c.center_w); cp(s.axis_a_w, c.axis_a_w); cp(s.axis_b_w, c.axis_b_w);
-  s.radius_m = c.radius_m; s.radius_rate_mps = c.radius_rate_mps; s.rate_radps = c.rate_radps;
-  s.phase0_rad = c.phase0_rad; s.climb_mps = c.climb_mps; s.t_ref_s = c.t_ref_s; s.turns = c.turns;
-  s.ramp_s = c.ramp_s;
-}
-void to_c(const msg::Plan& s, kairos_msg_Plan& c) {
-  c.vehicle_id = s.vehicle_id; c.plan_id = s.plan_id; c.n_vehicles = s.n_vehicles;
-  cp(c.target_w, s.target_w); c.t_b_s = s.t_b_s; cp(c.contact_w, s.contact_w);
-  c.yaw_ref_rad = s.yaw_ref_rad; c.n_phases = s.n_phases;
-  for (std::size_t i = 0; i < msg::Plan::kMaxPhases; ++i) to_c(s.phases[i], c.phases[i]);
-}
-void from_c(const kairos_msg_Plan& c, msg::Plan& s) {
-  s.vehicle_id = c.vehicle_id; s.plan_id = c.plan_id; s.n_vehicles = c.n_vehicles;
-  cp(s.target_w, c.target_w); s.t_b_s = c.t_b_s; cp(s.contact_w, c.contact_w);
-  s.yaw_ref_rad = c.yaw_ref_rad; s.n_phases = c.n_phases;
-  for (std::size_t i = 0; i < msg::Plan::kMaxPhases; ++i) from_c(c.phases[i], s.phases[i]);
-}
-void to_c(const msg::SwarmVehicle& s, kairos_msg_SwarmVehicle& c) {
-  c.id = s.id; c.alive = s.alive;
-  cp(c.p_w, s.p_w); cp(c.v_w, s.v_w); cp(c.q_wb, s.q_wb); cp(c.omega_b, s.omega_b);
-}
-void from_c(const kairos_msg_SwarmVehicle& c, msg::SwarmVehicle& s) {
-  s.id = c.id; s.alive = c.alive;
-  cp(s.p_w, c.p_w); cp(s.v_w, c.v_w); cp(s.q_wb, c.q_wb); cp(s.omega_b, c.omega_b);
-}
-void to_c(const msg::SwarmState& s, kairos_msg_SwarmState& c) {
-  c.chunk = s.chunk; c.step = s.step; c.t_s = s.t_s; c.n_total = s.n_total; c.count = s.count;
-  for (std::size_t i = 0; i < msg::SwarmState::kChunk; ++i) to_c(s.vehicles[i], c.vehicles[i]);
-}
-void from_c(const kairos_msg_SwarmState& c, msg::SwarmState& s) {
-  s.chunk = c.chunk; s.step = c.step; s.t_s = c.t_s; s.n_total = c.n_total; s.count = c.count;
-  for (std::size_t i = 0; i < msg::SwarmState::kChunk; ++i) from_c(c.vehicles[i], s.vehicles[i]);
-}
-void to_c(const msg::AgentStatus& s, kairos_msg_AgentStatus& c) {
-  c.id = s.id; c.phase = s.phase; c.step = s.step; c.health_flags = s.health_flags;
-  std::memcpy(c.note, s.note.data(), sizeof c.note);
-}
-void from_c(const kairos_msg_AgentStatus& c, msg::AgentStatus& s) {
-  s.id = c.id; s.phase = c.phase; s.step = c.step; s.health_flags = c.health_flags;
-  std::memcpy(s.note.data(), c.note, sizeof c.note);
 }
 
 // Per-TopicType vtable: descriptor + untyped conversion.

@@ -3,7 +3,11 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <cstddef>
 #include <mutex>
+#include <type_traits>
+#include <utility>
 
 #include "kairos/dds/dds.hpp"
 #include "kairos/dds/messages.hpp"
@@ -30,173 +34,67 @@ class LockedPubSubType : public PubSub {
   std::mutex key_mutex_;
 };
 
-template <class Plain> struct Convert;
+// Conversions built from the IDL's field lists: every field is copied by name
+// through the generated accessor g.<field>(), and its type is checked against
+// fastddsgen's at compile time, so a field fastddsgen generates differently
+// (or not at all) fails the build instead of being dropped.
 
-template <> struct Convert<plain::VehicleState> {
-  using Gen = gen::VehicleState;
-  using PubSub = gen::VehicleStatePubSubType;
-  static constexpr TopicType type = TopicType::VehicleState;
-  static void to_gen(const plain::VehicleState& s, Gen& g) {
-    g.id(s.id);
-    g.step(s.step);
-    g.t_s(s.t_s);
-    g.p_w(s.p_w);
-    g.v_w(s.v_w);
-    g.q_wb(s.q_wb);
-    g.omega_b(s.omega_b);
-    g.stamp_ns(s.stamp_ns);
-  }
-  static void from_gen(const Gen& g, plain::VehicleState& s) {
-    s.id = g.id();
-    s.step = g.step();
-    s.t_s = g.t_s();
-    s.p_w = g.p_w();
-    s.v_w = g.v_w();
-    s.q_wb = g.q_wb();
-    s.omega_b = g.omega_b();
-    s.stamp_ns = g.stamp_ns();
-  }
-};
+// The fastddsgen class of each plain message, gen::<IDL name>, and its PubSubType.
+template <class Plain> struct GenType;
+#define KAIROS_FD_GENTYPE(S) \
+  template <> struct GenType<plain::S> { using type = gen::S; using pubsub = gen::S##PubSubType; };
+KAIROS_MSG_TYPES(KAIROS_FD_GENTYPE)
+#undef KAIROS_FD_GENTYPE
 
-template <> struct Convert<plain::Command> {
-  using Gen = gen::Command;
-  using PubSub = gen::CommandPubSubType;
-  static constexpr TopicType type = TopicType::Command;
-  static void to_gen(const plain::Command& s, Gen& g) {
-    g.id(s.id);
-    g.step(s.step);
-    g.thrust_n(s.thrust_n);
-    g.torque_b(s.torque_b);
-    g.state_stamp_ns(s.state_stamp_ns);
-    g.stamp_ns(s.stamp_ns);
-  }
-  static void from_gen(const Gen& g, plain::Command& s) {
-    s.id = g.id();
-    s.step = g.step();
-    s.thrust_n = g.thrust_n();
-    s.torque_b = g.torque_b();
-    s.state_stamp_ns = g.state_stamp_ns();
-    s.stamp_ns = g.stamp_ns();
-  }
-};
+// Whether plain member type P is represented by generated member type G: the
+// same arithmetic type, std::array element-wise, a message as its class.
+template <class P, class G> struct SameShape : std::is_same<P, G> {};
+template <class T, class U, std::size_t N> struct SameShape<std::array<T, N>, std::array<U, N>> : SameShape<T, U> {};
+#define KAIROS_FD_SHAPE(S) \
+  template <> struct SameShape<plain::S, gen::S> : std::true_type {};
+KAIROS_MSG_TYPES(KAIROS_FD_SHAPE)
+#undef KAIROS_FD_SHAPE
 
-inline void phase_to_gen(const plain::Phase& s, gen::PlanPhase& g) {
-  g.t_start_s(s.t_start_s);
-  g.t_tbg_end_s(s.t_tbg_end_s);
-  g.center_w(s.center_w);
-  g.axis_a_w(s.axis_a_w);
-  g.axis_b_w(s.axis_b_w);
-  g.radius_m(s.radius_m);
-  g.radius_rate_mps(s.radius_rate_mps);
-  g.rate_radps(s.rate_radps);
-  g.phase0_rad(s.phase0_rad);
-  g.climb_mps(s.climb_mps);
-  g.t_ref_s(s.t_ref_s);
-  g.turns(s.turns);
-  g.ramp_s(s.ramp_s);
+#define KAIROS_FD_CHECK(S, f)                                                                              \
+  static_assert(SameShape<decltype(plain::S::f), std::remove_reference_t<decltype(std::declval<gen::S&>().f())>>::value, \
+                "fastdds: field " #S "." #f " of fastddsgen's kairos::msg::" #S " differs from the IDL field list");
+#define KAIROS_FD_CHECK_STRUCT(S) KAIROS_MSG_FIELDS_##S(KAIROS_FD_CHECK)
+KAIROS_MSG_TYPES(KAIROS_FD_CHECK_STRUCT)
+#undef KAIROS_FD_CHECK_STRUCT
+#undef KAIROS_FD_CHECK
+
+// Declared first so that arrays of nested messages find them.
+#define KAIROS_FD_DECLARE(S)                                 \
+  inline void to_gen(const plain::S& s, gen::S& g);          \
+  inline void from_gen(const gen::S& g, plain::S& s);
+KAIROS_MSG_TYPES(KAIROS_FD_DECLARE)
+#undef KAIROS_FD_DECLARE
+
+template <class T, std::enable_if_t<std::is_arithmetic_v<T>, int> = 0> void to_gen(const T& s, T& g) { g = s; }
+template <class T, std::enable_if_t<std::is_arithmetic_v<T>, int> = 0> void from_gen(const T& g, T& s) { s = g; }
+template <class T, class U, std::size_t N> void to_gen(const std::array<T, N>& s, std::array<U, N>& g) {
+  for (std::size_t i = 0; i < N; ++i) to_gen(s[i], g[i]);
 }
-inline void phase_from_gen(const gen::PlanPhase& g, plain::Phase& s) {
-  s.t_start_s = g.t_start_s();
-  s.t_tbg_end_s = g.t_tbg_end_s();
-  s.center_w = g.center_w();
-  s.axis_a_w = g.axis_a_w();
-  s.axis_b_w = g.axis_b_w();
-  s.radius_m = g.radius_m();
-  s.radius_rate_mps = g.radius_rate_mps();
-  s.rate_radps = g.rate_radps();
-  s.phase0_rad = g.phase0_rad();
-  s.climb_mps = g.climb_mps();
-  s.t_ref_s = g.t_ref_s();
-  s.turns = g.turns();
-  s.ramp_s = g.ramp_s();
+template <class T, class U, std::size_t N> void from_gen(const std::array<U, N>& g, std::array<T, N>& s) {
+  for (std::size_t i = 0; i < N; ++i) from_gen(g[i], s[i]);
 }
 
-template <> struct Convert<plain::Plan> {
-  using Gen = gen::Plan;
-  using PubSub = gen::PlanPubSubType;
-  static constexpr TopicType type = TopicType::Plan;
-  static void to_gen(const plain::Plan& s, Gen& g) {
-    g.vehicle_id(s.vehicle_id);
-    g.plan_id(s.plan_id);
-    g.n_vehicles(s.n_vehicles);
-    g.target_w(s.target_w);
-    g.t_b_s(s.t_b_s);
-    g.contact_w(s.contact_w);
-    g.yaw_ref_rad(s.yaw_ref_rad);
-    g.n_phases(s.n_phases);
-    for (std::size_t i = 0; i < plain::Plan::kMaxPhases; ++i) phase_to_gen(s.phases[i], g.phases()[i]);
-  }
-  static void from_gen(const Gen& g, plain::Plan& s) {
-    s.vehicle_id = g.vehicle_id();
-    s.plan_id = g.plan_id();
-    s.n_vehicles = g.n_vehicles();
-    s.target_w = g.target_w();
-    s.t_b_s = g.t_b_s();
-    s.contact_w = g.contact_w();
-    s.yaw_ref_rad = g.yaw_ref_rad();
-    s.n_phases = g.n_phases();
-    for (std::size_t i = 0; i < plain::Plan::kMaxPhases; ++i) phase_from_gen(g.phases()[i], s.phases[i]);
-  }
-};
+#define KAIROS_FD_TO(S, f) to_gen(s.f, g.f());
+#define KAIROS_FD_FROM(S, f) from_gen(g.f(), s.f);
+#define KAIROS_FD_DEFINE(S)                                                                     \
+  inline void to_gen(const plain::S& s, gen::S& g) { KAIROS_MSG_FIELDS_##S(KAIROS_FD_TO) }      \
+  inline void from_gen(const gen::S& g, plain::S& s) { KAIROS_MSG_FIELDS_##S(KAIROS_FD_FROM) }
+KAIROS_MSG_TYPES(KAIROS_FD_DEFINE)
+#undef KAIROS_FD_DEFINE
+#undef KAIROS_FD_FROM
+#undef KAIROS_FD_TO
 
-template <> struct Convert<plain::SwarmState> {
-  using Gen = gen::SwarmState;
-  using PubSub = gen::SwarmStatePubSubType;
-  static constexpr TopicType type = TopicType::SwarmState;
-  static void to_gen(const plain::SwarmState& s, Gen& g) {
-    g.chunk(s.chunk);
-    g.step(s.step);
-    g.t_s(s.t_s);
-    g.n_total(s.n_total);
-    g.count(s.count);
-    for (std::size_t i = 0; i < plain::SwarmState::kChunk; ++i) {
-      const plain::SwarmVehicle& v = s.vehicles[i];
-      gen::SwarmVehicle& gv = g.vehicles()[i];
-      gv.id(v.id);
-      gv.alive(v.alive);
-      gv.p_w(v.p_w);
-      gv.v_w(v.v_w);
-      gv.q_wb(v.q_wb);
-      gv.omega_b(v.omega_b);
-    }
-  }
-  static void from_gen(const Gen& g, plain::SwarmState& s) {
-    s.chunk = g.chunk();
-    s.step = g.step();
-    s.t_s = g.t_s();
-    s.n_total = g.n_total();
-    s.count = g.count();
-    for (std::size_t i = 0; i < plain::SwarmState::kChunk; ++i) {
-      const gen::SwarmVehicle& gv = g.vehicles()[i];
-      plain::SwarmVehicle& v = s.vehicles[i];
-      v.id = gv.id();
-      v.alive = gv.alive();
-      v.p_w = gv.p_w();
-      v.v_w = gv.v_w();
-      v.q_wb = gv.q_wb();
-      v.omega_b = gv.omega_b();
-    }
-  }
+// Per topic type: the generated class, its PubSubType and the conversions.
+template <class Plain> struct Convert {
+  using Gen = typename GenType<Plain>::type;
+  using PubSub = typename GenType<Plain>::pubsub;
+  static constexpr TopicType type = TopicTraits<Plain>::type;
+  static void to_gen(const Plain& s, Gen& g) { fastdds::to_gen(s, g); }
+  static void from_gen(const Gen& g, Plain& s) { fastdds::from_gen(g, s); }
 };
-
-template <> struct Convert<plain::AgentStatus> {
-  using Gen = gen::AgentStatus;
-  using PubSub = gen::AgentStatusPubSubType;
-  static constexpr TopicType type = TopicType::AgentStatus;
-  static void to_gen(const plain::AgentStatus& s, Gen& g) {
-    g.id(s.id);
-    g.phase(s.phase);
-    g.step(s.step);
-    g.health_flags(s.health_flags);
-    g.note(s.note);
-  }
-  static void from_gen(const Gen& g, plain::AgentStatus& s) {
-    s.id = g.id();
-    s.phase = g.phase();
-    s.step = g.step();
-    s.health_flags = g.health_flags();
-    s.note = g.note();
-  }
-};
-
 }  // namespace kairos::dds::fastdds

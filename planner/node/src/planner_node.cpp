@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "kairos/dds/topics.hpp"
 #include "kairos/node/common.hpp"
 #include "kairos/wire/wire.hpp"
 
@@ -46,8 +47,8 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
   dds::ParticipantOptions po;
   po.name = "kairos-planner";
   auto p = dds::make_participant(o.vendor, o.domain, po);
-  auto swarm_r = p->create_reader<msg::SwarmState>("kairos/swarm", dds::QosProfile::Swarm);
-  auto plan_w = p->create_writer<msg::Plan>("kairos/plan", dds::QosProfile::Plan);
+  auto swarm_r = dds::topics::kSwarm.reader(*p);
+  auto plan_w = dds::topics::kPlan.writer(*p);
 
   // 1. The true initial states: every chunk of step 0.
   std::vector<core::VehicleState> initial(n);

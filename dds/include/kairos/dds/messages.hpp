@@ -1,6 +1,13 @@
 // Plain C++ mirrors of the wire types in idl/kairos.idl (module kairos::msg).
 // Units and frames are documented in the IDL; the field names are the same.
 // Generated vendor types never leave a backend: nodes use only these structs.
+//
+// The members themselves come from the IDL (KAIROS_MSG_MEMBERS_<S>, generated
+// at build time into kairos/dds/msg_fields.hpp): a field is added or changed in
+// the IDL only. What is written here is C++ convenience around the fields
+// (constants, the AgentStatus phase enum and note helpers) and the field
+// visitor for_each_field that equality, the test patterns, the backends'
+// conversions and kairos_wire are built on.
 #pragma once
 
 #include <array>
@@ -8,87 +15,44 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <type_traits>
+
+#include "kairos/dds/msg_fields.hpp"
 
 namespace kairos::dds::msg {
 
 struct VehicleState {
-  std::uint32_t id = 0;             // key
-  std::uint64_t step = 0;
-  double t_s = 0.0;                 // [s]
-  std::array<double, 3> p_w{};      // world ENU [m]
-  std::array<double, 3> v_w{};      // world ENU [m/s]
-  std::array<double, 4> q_wb{1.0, 0.0, 0.0, 0.0};  // w,x,y,z body->world
-  std::array<double, 3> omega_b{};  // body FLU [rad/s]
-  std::int64_t stamp_ns = 0;        // sender CLOCK_MONOTONIC at write [ns]
+  KAIROS_MSG_MEMBERS_VehicleState
 };
 
 struct Command {
-  std::uint32_t id = 0;             // key
-  std::uint64_t step = 0;           // state step answered
-  double thrust_n = 0.0;            // [N]
-  std::array<double, 3> torque_b{}; // body FLU [N m]
-  std::int64_t state_stamp_ns = 0;  // echo of VehicleState::stamp_ns
-  std::int64_t stamp_ns = 0;        // agent CLOCK_MONOTONIC at write [ns]
+  KAIROS_MSG_MEMBERS_Command
 };
 
 // IDL name: kairos::msg::PlanPhase (see the IDL for why).
 struct Phase {
-  double t_start_s = 0.0;
-  double t_tbg_end_s = 0.0;
-  std::array<double, 3> center_w{};
-  std::array<double, 3> axis_a_w{};
-  std::array<double, 3> axis_b_w{};
-  double radius_m = 0.0;
-  double radius_rate_mps = 0.0;
-  double rate_radps = 0.0;
-  double phase0_rad = 0.0;
-  double climb_mps = 0.0;
-  double t_ref_s = 0.0;
-  double turns = 0.0;
-  double ramp_s = 0.0;
+  KAIROS_MSG_MEMBERS_PlanPhase
 };
 using PlanPhase = Phase;
 
 struct Plan {
-  static constexpr std::size_t kMaxPhases = 4;
-  std::uint32_t vehicle_id = 0;     // key
-  std::uint32_t plan_id = 0;
-  std::uint32_t n_vehicles = 0;
-  std::array<double, 3> target_w{}; // world ENU [m]
-  double t_b_s = 0.0;               // absolute sim time [s]
-  std::array<double, 3> contact_w{};// world ENU [m]
-  double yaw_ref_rad = 0.0;
-  std::uint8_t n_phases = 0;        // valid entries in phases
-  std::array<Phase, kMaxPhases> phases{};
+  KAIROS_MSG_MEMBERS_Plan
+  static constexpr std::size_t kMaxPhases = std::tuple_size<decltype(phases)>::value;
 };
 
 struct SwarmVehicle {
-  std::uint32_t id = 0;
-  std::uint8_t alive = 0;
-  std::array<double, 3> p_w{};
-  std::array<double, 3> v_w{};
-  std::array<double, 4> q_wb{1.0, 0.0, 0.0, 0.0};
-  std::array<double, 3> omega_b{};
+  KAIROS_MSG_MEMBERS_SwarmVehicle
 };
 
 struct SwarmState {
-  static constexpr std::size_t kChunk = 32;  // vehicles per chunk
-  std::uint32_t chunk = 0;          // key
-  std::uint64_t step = 0;
-  double t_s = 0.0;
-  std::uint32_t n_total = 0;
-  std::uint32_t count = 0;          // valid entries in vehicles
-  std::array<SwarmVehicle, kChunk> vehicles{};
+  KAIROS_MSG_MEMBERS_SwarmState
+  static constexpr std::size_t kChunk = std::tuple_size<decltype(vehicles)>::value;  // vehicles per chunk
 };
 
 struct AgentStatus {
   enum Phase : std::uint8_t { kStarting = 0, kWaitingPlan = 1, kFlying = 2, kDone = 3, kError = 4 };
-  static constexpr std::size_t kNoteLen = 64;
-  std::uint32_t id = 0;             // key
-  std::uint8_t phase = kStarting;
-  std::uint64_t step = 0;
-  std::uint32_t health_flags = 0;
-  std::array<char, kNoteLen> note{};  // NUL-terminated
+  KAIROS_MSG_MEMBERS_AgentStatus
+  static constexpr std::size_t kNoteLen = std::tuple_size<decltype(note)>::value;
 
   void set_note(std::string_view s) {
     note.fill('\0');
@@ -97,14 +61,59 @@ struct AgentStatus {
   std::string note_str() const { return std::string(note.data(), ::strnlen(note.data(), kNoteLen)); }
 };
 
-// Field-for-field (bitwise for doubles via ==) equality, used by tests.
-bool operator==(const VehicleState& a, const VehicleState& b);
-bool operator==(const Command& a, const Command& b);
-bool operator==(const Phase& a, const Phase& b);
-bool operator==(const Plan& a, const Plan& b);
-bool operator==(const SwarmVehicle& a, const SwarmVehicle& b);
-bool operator==(const SwarmState& a, const SwarmState& b);
-bool operator==(const AgentStatus& a, const AgentStatus& b);
+// A struct of the IDL without a C++ mirror here fails to compile.
+#define KAIROS_MSG_DECLARED(S) static_assert(std::is_class_v<S>, #S " is in the IDL but not in messages.hpp");
+KAIROS_MSG_TYPES(KAIROS_MSG_DECLARED)
+#undef KAIROS_MSG_DECLARED
+
+// ---- field visitor ---------------------------------------------------------
+// Field<&S::f> names one field as a type (so a visitor can overload on it) and
+// carries its IDL name. for_each_field(m, visit) calls visit(Field<&S::f>{"f"},
+// m.f) for every field of m in IDL order; m may be const.
+template <auto Member>
+struct Field {
+  static constexpr auto member = Member;
+  const char* name;
+};
+
+template <class T> struct IsMessage : std::false_type {};
+template <class T> inline constexpr bool kIsMessage = IsMessage<std::remove_cv_t<T>>::value;
+// Number of fields of message S (its top-level members).
+template <class S> inline constexpr std::size_t kFieldCount = 0;
+
+#define KAIROS_MSG_VISIT_ONE(S, f) visit(Field<&S::f>{#f}, m.f);
+#define KAIROS_MSG_COUNT_ONE(S, f) +1
+#define KAIROS_MSG_VISITOR(S)                                                        \
+  template <> struct IsMessage<S> : std::true_type {};                               \
+  template <> inline constexpr std::size_t kFieldCount<S> = 0 KAIROS_MSG_FIELDS_##S(KAIROS_MSG_COUNT_ONE); \
+  template <class Visit> constexpr void for_each_field(S& m, Visit&& visit) { KAIROS_MSG_FIELDS_##S(KAIROS_MSG_VISIT_ONE) } \
+  template <class Visit> constexpr void for_each_field(const S& m, Visit&& visit) { KAIROS_MSG_FIELDS_##S(KAIROS_MSG_VISIT_ONE) }
+KAIROS_MSG_TYPES(KAIROS_MSG_VISITOR)
+#undef KAIROS_MSG_VISITOR
+#undef KAIROS_MSG_COUNT_ONE
+#undef KAIROS_MSG_VISIT_ONE
+
+// A designated visitor: one handler per field, overloaded on Field<&S::f>.
+// for_each_field(m, Designated{handlers...}) does not compile when a field of
+// m has no handler (or two), so code that must treat every field (kairos_wire)
+// is told about a new one by the compiler. Ignore<&S::a, &S::b>{} is the
+// handler for fields deliberately left alone.
+template <class... Handlers> struct Designated : Handlers... {
+  using Handlers::operator()...;
+};
+template <class... Handlers> Designated(Handlers...) -> Designated<Handlers...>;
+
+template <auto Member> struct IgnoreOne {
+  template <class V> constexpr void operator()(Field<Member>, const V&) const {}
+};
+template <auto... Members> struct Ignore : IgnoreOne<Members>... {
+  using IgnoreOne<Members>::operator()...;
+};
+
+// Field-for-field equality (doubles compare with ==), used by tests.
+#define KAIROS_MSG_DECLARE_EQUAL(S) bool operator==(const S& a, const S& b);
+KAIROS_MSG_TYPES(KAIROS_MSG_DECLARE_EQUAL)
+#undef KAIROS_MSG_DECLARE_EQUAL
 template <class T> bool operator!=(const T& a, const T& b) { return !(a == b); }
 
 }  // namespace kairos::dds::msg
