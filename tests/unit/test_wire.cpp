@@ -309,5 +309,7 @@ TEST(WireFields, CppDefaultsFromTheIdl) {
   EXPECT_EQ(msg::Plan::kMaxPhases, 4u);
   EXPECT_EQ(msg::SwarmState::kChunk, 32u);
   EXPECT_EQ(msg::AgentStatus::kNoteLen, 64u);
-  EXPECT_EQ(msg::kFieldCount<msg::PlanPhase>, 13u);
+  std::size_t n = 0;
+  msg::for_each_field(msg::Plan{}, [&](auto, const auto&) { ++n; });
+  EXPECT_EQ(n, msg::kFieldCount<msg::Plan>);
 }
