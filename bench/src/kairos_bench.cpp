@@ -33,7 +33,6 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -68,12 +67,18 @@ std::string default_scenario() {
   return "scenarios/catch.yaml";
 }
 
-// Domain ids outside the conformance (10..49) and interop ranges, random per
-// run so that concurrent benchmarks and tests on the same host do not meet.
+// DDS domain ids: each run takes the next id of --domain-base ..
+// --domain-base + --domain-count - 1, cycling (the runs of one benchmark are
+// sequential). The test that runs a benchmark passes a range reserved for it
+// alone (tests/CMakeLists.txt), so concurrent tests never share a domain.
+struct DomainRange {
+  int base = 200, count = 33, next = 0;  // default 200..232, above the test suite's ids
+};
+DomainRange g_domains;
 int fresh_domain() {
-  static std::mt19937 rng(static_cast<unsigned>(getpid()) ^
-                          static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
-  return 120 + static_cast<int>(rng() % 110);  // 120..229
+  const int d = g_domains.base + g_domains.next;
+  g_domains.next = (g_domains.next + 1) % g_domains.count;
+  return d;
 }
 
 struct Pct {
@@ -479,7 +484,7 @@ json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std
   timed_out = false;
   kb::make_dirs(dir);
   std::vector<std::string> argv{bin + "/kairos", "run", o.scenario, "--agents", std::to_string(n), "--dds", o.dds,
-                                "--mode", o.mode, "--no-plot", "--out", dir};
+                                "--mode", o.mode, "--domain", std::to_string(fresh_domain()), "--no-plot", "--out", dir};
   if (o.mode == "realtime") argv.insert(argv.end(), {"--rate", std::to_string(o.rate)});
   const double t0 = kb::mono_s();
   kb::Child run(argv, dir + "/../" + std::to_string(n) + ".kairos.log");
@@ -731,11 +736,21 @@ int main(int argc, char** argv) {
   net->add_option("--point-timeout-s", no.point_timeout_s, "bound on each point [s] (default scenario duration + 90)")
       ->check(CLI::PositiveNumber);
   net->add_option("--seed", no.seed, "relay loss seed base (default 1)");
+  for (CLI::App* sub : {lat, sc}) {
+    sub->add_option("--domain-base", g_domains.base, "first DDS domain id of the runs (default 200)")->check(CLI::Range(1, 232));
+    sub->add_option("--domain-count", g_domains.count, "DDS domain ids from --domain-base the runs cycle through (default 33)")
+        ->check(CLI::Range(1, 232));
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 3;
+  }
+  if (g_domains.base + g_domains.count - 1 > 232) {
+    std::fprintf(stderr, "kairos-bench: --domain-base %d --domain-count %d reaches past domain id 232; give a smaller range\n",
+                 g_domains.base, g_domains.count);
+    return 3;
   }
   struct sigaction sa{};
   sa.sa_handler = on_signal;

@@ -60,6 +60,7 @@ struct Args {
   // A late Cyclone reader may learn of a Fast DDS writer only at its next SPDP
   // announcement (1 s): stay long enough for reliable repair to reach it.
   int linger_ms = 1500;
+  int stay_ms = 0;  // reader: after the last sample
   int peers = 2;
   bool expect_all = false;
   bool handshake = false;
@@ -179,6 +180,11 @@ template <class T> int run_reader(kd::Participant& p, const Args& a, kd::QosProf
     }
     if (got_last.size() >= keys_expected) {
       std::printf("probe reader: ok, received %" PRIu64 " samples\n", received);
+      std::fflush(stdout);
+      // --stay-ms: keep the participant (and its acknowledgements) up until
+      // the writer is done; the caller stops the reader with SIGTERM.
+      const auto stay_end = std::chrono::steady_clock::now() + std::chrono::milliseconds(a.stay_ms);
+      while (!g_stop && std::chrono::steady_clock::now() < stay_end) std::this_thread::sleep_for(20ms);
       return kOk;
     }
     const auto now = std::chrono::steady_clock::now();
@@ -274,6 +280,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait-matched", a.wait_matched, "writer: matched readers to wait for before writing");
   app.add_option("--period-us", a.period_us, "writer: pause between samples [us]");
   app.add_option("--linger-ms", a.linger_ms, "writer/discover: stay this long after the last write [ms]");
+  app.add_option("--stay-ms", a.stay_ms, "reader: after the last sample, stay this long or until SIGTERM [ms]")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--peers", a.peers, "discover: total number of participants (including this one)");
   app.add_flag("--expect-all", a.expect_all, "reader: every sample, in order, none lost");
   app.add_flag("--handshake", a.handshake,

@@ -61,7 +61,9 @@ def main():
         print("ok: kairos p50 %.1f us, raw p50 %.1f us, ratio p50 %.2f p99 %.2f, %d samples"
               % (j["kairos_rtt_us"]["p50"], j["raw_rtt_us"]["p50"], j["ratio_p50"], j["ratio_p99"], rows))
     elif kind == "scale":
-        if r.returncode not in (0, 1):  # 1: a flight criterion failed; the figures are still written
+        # Exit 1 is a run that failed its flight criteria (figures still
+        # written): a failure here, as the smoke points are ordinary catches.
+        if r.returncode != 0:
             fail("kairos-bench scale exited %d" % r.returncode)
         with open(os.path.join(out, "scale.json")) as f:
             j = json.load(f)
@@ -77,8 +79,9 @@ def main():
                 fail("rss_mb_per_agent %r" % p["rss_mb_per_agent"])
             if not is_num(p["discovery_s"]):
                 fail("discovery_s %r" % p["discovery_s"])
-            if not isinstance(p["success"], bool):
-                fail("success is not a bool")
+            if p["success"] is not True:
+                fail("N=%r: success %r (max arrival error %r m, see %s)"
+                     % (p.get("agents"), p["success"], p.get("max_arrival_error_m"), out))
             if p["mode"] == "realtime" and not is_num(p["late_fraction"]):
                 fail("late_fraction %r" % p["late_fraction"])
             if "--raw" in extra:  # the bare prototype ran in the same mode

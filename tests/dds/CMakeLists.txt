@@ -1,5 +1,6 @@
 # DDS conformance suite: one binary, registered once per built vendor.
-# Domains: KAIROS_DDS_TEST_DOMAIN_BASE + 0..15 (cyclone 10.., fastdds 30..).
+# Domains: per vendor, 10 ids from kairos_reserve_domains passed as
+# KAIROS_DDS_TEST_DOMAIN_BASE (the test cases use base + 0..9).
 if(NOT TARGET kairos_dds)
   return()
 endif()
@@ -13,7 +14,8 @@ kairos_warnings(kairos-dds-conformance)
 
 # The 64-process discovery test is CPU-bound (discovery traffic grows as N^2)
 # and is registered on its own, RUN_SERIAL, so parallel tests cannot starve it.
-function(kairos_dds_conformance vendor base)
+function(kairos_dds_conformance vendor)
+  kairos_reserve_domains(base 10)
   add_test(NAME dds.conformance.${vendor} COMMAND kairos-dds-conformance --gtest_filter=-*SixtyFour*)
   set_tests_properties(dds.conformance.${vendor} PROPERTIES
     LABELS dds TIMEOUT 240
@@ -25,16 +27,11 @@ function(kairos_dds_conformance vendor base)
 endfunction()
 
 if(TARGET kairos_dds_cyclone)
-  kairos_dds_conformance(cyclone 10)
+  kairos_dds_conformance(cyclone)
 endif()
 if(TARGET kairos_dds_fastdds)
-  kairos_dds_conformance(fastdds 30)
+  kairos_dds_conformance(fastdds)
 endif()
 
-# The interop suite (another engineer) plugs in here.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/interop.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/interop.cmake)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/interop/CMakeLists.txt)
-  add_subdirectory(interop)
-endif()
+# The cross-vendor interop suite.
+include(${CMAKE_CURRENT_SOURCE_DIR}/interop.cmake)

@@ -5,22 +5,21 @@
 # kairos-dds-probe validates every field of every sample against the shared
 # test pattern; interop/interop_pair.sh runs both processes under `timeout` and
 # checks that the first sample arrives within 2 s of the later start.
-# Each test has its own domain id: KAIROS_INTEROP_DOMAIN_BASE + 0..19 (default 60).
+# Each test has its own domain id (kairos_reserve_domains, tests/CMakeLists.txt).
 if(NOT (TARGET kairos_dds_cyclone AND TARGET kairos_dds_fastdds AND TARGET kairos-dds-probe))
   message(STATUS "kairos: interop tests need both DDS backends and kairos-dds-probe; skipped")
   return()
 endif()
 
-set(KAIROS_INTEROP_DOMAIN_BASE 60 CACHE STRING "First DDS domain id of the interop tests (20 consecutive ids)")
 set(_kairos_interop_script ${CMAKE_CURRENT_LIST_DIR}/interop/interop_pair.sh)
 
-set(_kairos_interop_domain ${KAIROS_INTEROP_DOMAIN_BASE})
 foreach(type state command plan swarm status)
   foreach(direction "cyclone;fastdds" "fastdds;cyclone")
     list(GET direction 0 _w)
     list(GET direction 1 _r)
     foreach(order writer-first reader-first)
       set(_name dds.interop.${type}.${_w}_to_${_r}.${order})
+      kairos_reserve_domains(_kairos_interop_domain 1)
       add_test(NAME ${_name}
         COMMAND ${_kairos_interop_script} $<TARGET_FILE:kairos-dds-probe> ${_w} ${_r} ${type} ${order}
                 ${_kairos_interop_domain} 500)
@@ -29,7 +28,6 @@ foreach(type state command plan swarm status)
         TIMEOUT 60
         # kairos defaults: a user's Cyclone URI or SHM switch must not change the test.
         ENVIRONMENT "CYCLONEDDS_URI=;KAIROS_FASTDDS_SHM=")
-      math(EXPR _kairos_interop_domain "${_kairos_interop_domain} + 1")
     endforeach()
   endforeach()
 endforeach()

@@ -1,13 +1,16 @@
 # System tests: the real processes (kairos-sim, kairos-planner, kairos-agent)
 # started directly, each under a timeout, each test on its own DDS domain
-# (100..119; the launcher tests 150..169) so that tests run in parallel. Label: system.
+# (kairos_reserve_domains: one id per test case, the binary gets the first as
+# KAIROS_TEST_DOMAIN_BASE) so that tests run in parallel. Label: system.
 if(NOT TARGET kairos-sim OR NOT TARGET kairos-agent OR NOT TARGET kairos-planner OR NOT TARGET kairos)
   return()
 endif()
 add_executable(test_system_distributed test_distributed.cpp)
 target_link_libraries(test_system_distributed PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(test_system_distributed PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+kairos_reserve_domains(_system_domains 8)
 target_compile_definitions(test_system_distributed PRIVATE
+  KAIROS_TEST_DOMAIN_BASE=${_system_domains}
   KAIROS_SIM_BIN="$<TARGET_FILE:kairos-sim>"
   KAIROS_AGENT_BIN="$<TARGET_FILE:kairos-agent>"
   KAIROS_PLANNER_BIN="$<TARGET_FILE:kairos-planner>"
@@ -21,14 +24,27 @@ if(TARGET kairos_dds_cyclone)
 endif()
 add_dependencies(test_system_distributed kairos-sim kairos-agent kairos-planner kairos)
 kairos_warnings(test_system_distributed)
-gtest_discover_tests(test_system_distributed PROPERTIES LABELS system TIMEOUT 180)
+gtest_discover_tests(test_system_distributed TEST_FILTER "-SystemRealtime.*" PROPERTIES LABELS system TIMEOUT 180)
+# retry: a real-time run meets its criteria only when the scheduler gives the
+# sim and agents their 1 ms ticks; a loaded machine can starve them for tens
+# of ms (a stale command held that long), which no test can prevent.
+if(TARGET kairos_dds_cyclone)  # the test is compiled with KAIROS_TEST_CYCLONE only
+  add_test(NAME SystemRealtime.CatchAtTwiceRealTime
+           COMMAND test_system_distributed --gtest_filter=SystemRealtime.CatchAtTwiceRealTime)
+  set_tests_properties(SystemRealtime.CatchAtTwiceRealTime PROPERTIES LABELS "system;retry" TIMEOUT 180)
+endif()
 
-# The same system through the `kairos run` launcher (domains 150..169).
+# The same system through the `kairos run` launcher.
 add_executable(test_system_launcher test_launcher.cpp)
 target_link_libraries(test_system_launcher PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(test_system_launcher PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-target_compile_definitions(test_system_launcher PRIVATE KAIROS_BIN="$<TARGET_FILE:kairos>"
+kairos_reserve_domains(_launcher_domains 12)
+target_compile_definitions(test_system_launcher PRIVATE KAIROS_TEST_DOMAIN_BASE=${_launcher_domains} KAIROS_BIN="$<TARGET_FILE:kairos>"
                            KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(test_system_launcher kairos kairos-sim kairos-agent kairos-planner)
 kairos_warnings(test_system_launcher)
-gtest_discover_tests(test_system_launcher PROPERTIES LABELS system TIMEOUT 300)
+gtest_discover_tests(test_system_launcher TEST_FILTER "-LauncherRealtime.*" PROPERTIES LABELS system TIMEOUT 300)
+# retry: as SystemRealtime above (scheduler timing of a real-time run).
+set(_rt LauncherRealtime.CatchOnEachVendorArrivesWithin1cmAndReportsCommandAges)
+add_test(NAME ${_rt} COMMAND test_system_launcher --gtest_filter=${_rt})
+set_tests_properties(${_rt} PROPERTIES LABELS "system;retry" TIMEOUT 300)

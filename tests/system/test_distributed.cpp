@@ -1,7 +1,8 @@
 // The distributed run, process by process (not via the launcher): kairos-sim +
 // kairos-planner + 2 kairos-agent on catch.yaml. Lockstep must reproduce the
 // in-process trajectory.csv byte for byte, on every vendor and across vendors.
-// Each test uses its own DDS domain (100..119) so that ctest may run them in parallel.
+// Each test uses its own DDS domain, KAIROS_TEST_DOMAIN_BASE + 0..7 (reserved
+// for this binary by tests/system/CMakeLists.txt), so that ctest may run them in parallel.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,6 +23,8 @@ namespace {
 
 const std::string kCatch = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
 constexpr auto kTimeout = std::chrono::seconds(120);
+// The domain of test number `offset` (0..7, one per test).
+int domain(int offset) { return KAIROS_TEST_DOMAIN_BASE + offset; }
 
 struct RunResult {
   ProcessResult sim, planner;
@@ -31,7 +34,7 @@ struct RunResult {
 
 struct RunSpec {
   std::string name;
-  int domain = 100;
+  int domain = -1;  // set by every test: domain(offset)
   std::string sim_dds = "cyclone", planner_dds = "cyclone";
   std::vector<std::string> agent_dds{"cyclone", "cyclone"};
   std::vector<std::vector<std::string>> agent_extra{{}, {}};  // e.g. {"--fault=nan-at-step:5"}
@@ -121,7 +124,7 @@ void expect_lockstep_identical(const RunSpec& spec) {
 TEST(SystemLockstep, CatchOverCycloneEqualsInProcess) {
   RunSpec s;
   s.name = "lockstep-cyclone";
-  s.domain = 100;
+  s.domain = domain(0);
   expect_lockstep_identical(s);
 }
 
@@ -129,7 +132,7 @@ TEST(SystemLockstep, CatchOverCycloneEqualsInProcess) {
 TEST(SystemFaults, NanCommandIsRejectedAndCounted) {
   RunSpec s;
   s.name = "fault-nan";
-  s.domain = 103;
+  s.domain = domain(3);
   s.agent_extra = {{}, {"--fault=nan-at-step:2500"}};
   const RunResult r = run_distributed(s);
   EXPECT_NE(r.sim.output.find("non-finite"), std::string::npos) << describe(r);
@@ -146,7 +149,7 @@ TEST(SystemFaults, NanCommandIsRejectedAndCounted) {
 TEST(SystemFaults, DeadAgentIsLostAndTheRunGoesOn) {
   RunSpec s;
   s.name = "fault-exit";
-  s.domain = 104;
+  s.domain = domain(4);
   s.agent_extra = {{}, {"--fault=exit-at-step:3000"}};
   const RunResult r = run_distributed(s);
   EXPECT_EQ(r.sim.exit_code, 1) << describe(r);
@@ -167,7 +170,7 @@ TEST(SystemFaults, DeadAgentIsLostAndTheRunGoesOn) {
 TEST(SystemFaults, HungAgentIsLostAfterTheStepTimeout) {
   RunSpec s;
   s.name = "fault-hang";
-  s.domain = 105;
+  s.domain = domain(5);
   s.agent_extra = {{"--fault=hang-at-step:4000", "--idle-timeout-s", "2"}, {}};
   s.sim_extra = {"--step-timeout-ms", "500"};
   const RunResult r = run_distributed(s);
@@ -183,19 +186,17 @@ TEST(SystemFaults, HungAgentIsLostAfterTheStepTimeout) {
   EXPECT_EQ(r.agents[0].exit_code, 2) << describe(r);  // the hung one: no more states, idle timeout
 }
 
-// Realtime at 2x: transport latency in the loop; still a catch at t_b.
-// The whole-run success (RMS on the circle after t_b) is not asserted: on a
-// starved CPU a stall of tens of ms holds a stale command that long and the
-// circle phase can diverge (seen at load average 30 on 2 cores). That is what
-// realtime mode is for; lockstep is the deterministic check.
+// Realtime at 2x: transport latency in the loop; still a catch at t_b and a
+// run that meets every criterion. It depends on the scheduler keeping a
+// 2 kHz pace (label retry, tests/system/CMakeLists.txt); lockstep is the
+// deterministic check.
 TEST(SystemRealtime, CatchAtTwiceRealTime) {
   RunSpec s;
   s.name = "realtime-cyclone";
-  s.domain = 106;
+  s.domain = domain(6);
   s.sim_extra = {"--mode", "realtime", "--rate", "2"};
   const RunResult r = run_distributed(s);
-  EXPECT_TRUE(r.sim.exit_code == 0 || r.sim.exit_code == 1) << describe(r);
-  if (r.sim.exit_code != 0) std::printf("note: realtime run did not meet every criterion:\n%s", r.sim.output.c_str());
+  EXPECT_EQ(r.sim.exit_code, 0) << describe(r);
   for (const auto& a : r.agents) EXPECT_EQ(a.exit_code, 0) << describe(r);
   const auto m = read_json(r.dir + "/metrics.json");
   ASSERT_TRUE(m.is_object()) << describe(r);
@@ -203,29 +204,23 @@ TEST(SystemRealtime, CatchAtTwiceRealTime) {
   EXPECT_TRUE(m.contains("command_age_p99_steps"));
   EXPECT_TRUE(m.contains("command_age_histogram"));
   EXPECT_EQ(m["steps"], 12001);
-  // The catch at t_b is asserted when the machine kept the pace (under 1%
-  // late ticks); on a starved CPU only the mechanics are checked.
-  const bool kept_pace = m["realtime_overruns"].get<double>() < 120.0;
   for (const auto& v : m["vehicles"]) {
     EXPECT_EQ(v["lost"], false);
     EXPECT_TRUE(v.contains("command_age_p99_steps"));
-    if (kept_pace) {
-      ASSERT_TRUE(v["arrival_error_m"].is_number()) << v.dump();
-      EXPECT_LE(v["arrival_error_m"].get<double>(), 0.005) << v.dump();
-    }
+    ASSERT_TRUE(v["arrival_error_m"].is_number()) << v.dump();
+    EXPECT_LE(v["arrival_error_m"].get<double>(), 0.005) << v.dump() << " realtime_overruns " << m["realtime_overruns"];
   }
-  if (!kept_pace) std::printf("note: %s realtime overruns: e(t_b) not asserted\n", m["realtime_overruns"].dump().c_str());
 }
 
 TEST(SystemUsage, AgentIdOutsideThePlan) {
   RunSpec s;
   s.name = "bad-id";
-  s.domain = 107;
+  s.domain = domain(7);
   s.agent_dds = {"cyclone"};
   s.agent_extra = {{}};
   // One vehicle in the run, plus a stray agent with id 5.
   std::thread t([&] { (void)run_distributed(s); });
-  const ProcessResult a = run_process({KAIROS_AGENT_BIN, "--id", "5", "--scenario", kCatch, "--domain", "107",
+  const ProcessResult a = run_process({KAIROS_AGENT_BIN, "--id", "5", "--scenario", kCatch, "--domain", std::to_string(domain(7)),
                                        "--plan-timeout-s", "30"},
                                       kTimeout);
   t.join();
@@ -238,7 +233,7 @@ TEST(SystemUsage, AgentIdOutsideThePlan) {
 TEST(SystemLockstep, CatchOverFastDdsEqualsInProcess) {
   RunSpec s;
   s.name = "lockstep-fastdds";
-  s.domain = 101;
+  s.domain = domain(1);
   s.sim_dds = s.planner_dds = "fastdds";
   s.agent_dds = {"fastdds", "fastdds"};
   expect_lockstep_identical(s);
@@ -249,7 +244,7 @@ TEST(SystemLockstep, CatchOverFastDdsEqualsInProcess) {
 TEST(SystemLockstep, MixedVendorsEqualInProcess) {
   RunSpec s;
   s.name = "lockstep-mixed";
-  s.domain = 102;
+  s.domain = domain(2);
   s.sim_dds = s.planner_dds = "fastdds";
   s.agent_dds = {"cyclone", "cyclone"};
   expect_lockstep_identical(s);

@@ -22,8 +22,9 @@ using kairos::test::run_process;
 namespace {
 const std::string kBin = KAIROS_BIN;
 const std::string kScenario = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
-// Each test uses its own domain so that ctest can run them in parallel.
-constexpr int kDomainBase = 150;
+// Each test uses its own domain, kDomainBase + 0..11 (reserved for this binary by
+// tests/system/CMakeLists.txt), so that ctest can run them in parallel.
+constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;
 
 struct LaunchResult {
   kairos::test::ProcessResult proc;
@@ -116,16 +117,19 @@ TEST(Launcher, EightAgentsInLockstepArriveWithin5mmKeepTheSafetyDistanceAndMissN
   EXPECT_GE(r.metrics["min_separation_m"].get<double>(), r.metrics["safety_distance_m"].get<double>());
 }
 
-TEST(Launcher, RealTimeCatchOnEachVendorArrivesWithin1cmAndReportsCommandAges) {
+// Depends on the scheduler keeping the 1 kHz pace (label retry,
+// tests/system/CMakeLists.txt).
+TEST(LauncherRealtime, CatchOnEachVendorArrivesWithin1cmAndReportsCommandAges) {
   int domain = kDomainBase + 4;
   for (const char* v : {"cyclone", "fastdds"}) {
     const LaunchResult r = kairos_run(std::string("rt-") + v, {"--mode", "realtime", "--dds", v, "--domain", std::to_string(domain++)});
-    ASSERT_LE(r.proc.exit_code, 1) << r.proc.output;
+    ASSERT_EQ(r.proc.exit_code, 0) << r.proc.output;
     expect_catch(r, 0.01);
     EXPECT_EQ(r.metrics["mode"], "realtime");
+    EXPECT_TRUE(r.metrics.contains("command_age_p99_steps"));
     for (const auto& veh : r.metrics["vehicles"]) {
-      EXPECT_TRUE(veh.contains("late_commands"));
-      EXPECT_TRUE(veh.contains("command_age_p99_steps") || r.metrics.contains("command_age_p99_steps")) << veh.dump();
+      EXPECT_TRUE(veh.contains("late_commands")) << veh.dump();
+      EXPECT_TRUE(veh.contains("command_age_p99_steps")) << veh.dump();
     }
   }
 }

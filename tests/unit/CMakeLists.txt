@@ -1,7 +1,5 @@
 include(${CMAKE_CURRENT_LIST_DIR}/plant.cmake)
-if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/control.cmake)
-  include(${CMAKE_CURRENT_LIST_DIR}/control.cmake)
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/control.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/plan.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/wire.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/netem.cmake)

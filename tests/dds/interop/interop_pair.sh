@@ -7,7 +7,8 @@
 #
 # Passes when the reader validates every field of the samples it gets (the
 # probe checks them against the shared test pattern) and receives the last
-# index, and when its first sample arrives within KAIROS_INTEROP_FIRST_MS
+# index, when the writer gets every acknowledgement (both exit 0), and when
+# its first sample arrives within KAIROS_INTEROP_FIRST_MS
 # (default 2000) of the start of the process that started LAST. Every process
 # runs under `timeout`; nothing outlives the script.
 # Prints one line: "interop W->R TYPE ORDER first_sample_after_last_start_ms=X".
@@ -48,7 +49,7 @@ start_writer() {
 start_reader() {
   r_start=$(now_ns)
   timeout -k 2 "$HARD_S" "$PROBE" --dds "$RV" --domain "$DOMAIN" --role reader --type "$TYPE" \
-    --count "$RCOUNT" --timeout-ms "$TIMEOUT_MS" >"$tmp/reader.out" 2>&1 &
+    --count "$RCOUNT" --timeout-ms "$TIMEOUT_MS" --stay-ms "$((HARD_S * 1000))" >"$tmp/reader.out" 2>&1 &
   rpid=$!
   pids+=("$rpid")
 }
@@ -60,26 +61,18 @@ case $ORDER in
   *) echo "usage: ORDER must be writer-first or reader-first" >&2; exit 3 ;;
 esac
 
-wait "$rpid"; rrc=$?
+# The reader stays up after its last sample (--stay-ms) so that it
+# acknowledges it; it is stopped once the writer is done, or has timed out.
 wait "$wpid"; wrc=$?
+kill -TERM "$rpid" 2>/dev/null
+wait "$rpid"; rrc=$?
 
 echo "--- writer ($WV, rc=$wrc)"; cat "$tmp/writer.out"
 echo "--- reader ($RV, rc=$rrc)"; cat "$tmp/reader.out"
 
 fail=0
 if [ "$rrc" -ne 0 ]; then echo "FAIL: reader exit code $rrc"; fail=1; fi
-if [ "$wrc" -ne 0 ]; then
-  # The probe reader exits the moment it has validated its last sample, maybe
-  # before it acknowledged it; the writer then waits for an ACK that never comes
-  # until the vendor notices the reader is gone (Fast DDS misses Cyclone's
-  # endpoint dispose under load and waits for the participant lease). The data
-  # path under test worked, so this is reported, not failed.
-  if [ "$wrc" -eq 4 ] && [ "$rrc" -eq 0 ] && grep -q "timeout waiting for acknowledgements" "$tmp/writer.out"; then
-    echo "WARN: writer timed out waiting for the acknowledgement of a reader that already exited"
-  else
-    echo "FAIL: writer exit code $wrc"; fail=1
-  fi
-fi
+if [ "$wrc" -ne 0 ]; then echo "FAIL: writer exit code $wrc"; fail=1; fi
 
 # first_sample_ms is measured from the reader's exec.
 first=$(sed -n 's/.*first_sample_ms=\([0-9.]*\).*/\1/p' "$tmp/reader.out" | head -n1)
