@@ -16,13 +16,19 @@ kairos_warnings(kairos-dds-conformance)
 # and is registered on its own, RUN_SERIAL, so parallel tests cannot starve it.
 function(kairos_dds_conformance vendor)
   kairos_reserve_domains(base 10)
-  add_test(NAME dds.conformance.${vendor} COMMAND kairos-dds-conformance --gtest_filter=-*SixtyFour*)
+  add_test(NAME dds.conformance.${vendor} COMMAND kairos-dds-conformance --gtest_filter=-*SixtyFour*:*StartToFirstSample*)
   set_tests_properties(dds.conformance.${vendor} PROPERTIES
     LABELS dds TIMEOUT 240
     ENVIRONMENT "KAIROS_DDS=${vendor};KAIROS_DDS_TEST_DOMAIN_BASE=${base}")
   add_test(NAME dds.conformance.${vendor}.discovery64 COMMAND kairos-dds-conformance --gtest_filter=*SixtyFour*)
   set_tests_properties(dds.conformance.${vendor}.discovery64 PROPERTIES
     LABELS dds TIMEOUT 150 RUN_SERIAL TRUE
+    ENVIRONMENT "KAIROS_DDS=${vendor};KAIROS_DDS_TEST_DOMAIN_BASE=${base}")
+  # Process start to first sample is a wall-clock figure (exec, library
+  # loading and participant creation are CPU-bound): label bench.
+  add_test(NAME dds.conformance.${vendor}.start_to_first_sample COMMAND kairos-dds-conformance --gtest_filter=*StartToFirstSample*)
+  set_tests_properties(dds.conformance.${vendor}.start_to_first_sample PROPERTIES
+    LABELS bench TIMEOUT 120
     ENVIRONMENT "KAIROS_DDS=${vendor};KAIROS_DDS_TEST_DOMAIN_BASE=${base}")
 endfunction()
 

@@ -77,6 +77,12 @@ if(TARGET kairos AND TARGET kairos-sim AND TARGET kairos-planner AND TARGET kair
     kairos_dist_test(catch.${v} 240 catch ${v} ${_domain})
     math(EXPR _domain "${_domain} + 1")
     kairos_dist_test(lockstep_impaired.${v} 300 lockstep-impaired ${v} ${_domain})
+    # retry: the sim names an agent dead when its Status liveliness (400 ms
+    # lease, asserted every 100 ms) lapses, a wall-clock rule even in
+    # lockstep; through the user-space relay on a loaded machine a >400 ms
+    # stall of the relay or an agent happens (seen: both vehicles lost at
+    # once, 0.05x real time), which the test cannot prevent.
+    set_tests_properties(distributed.lockstep_impaired.${v} PROPERTIES LABELS "distributed;retry")
   endforeach()
   list(GET _specs 0 _first)
   kairos_reserve_domains(_domain 2)
