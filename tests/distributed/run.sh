@@ -128,7 +128,9 @@ case_ping() {
   echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
   check "relay 0: adds < 1 ms to the min RTT" "$zero - $base < 1.0"
   check "5 ms relay: min RTT >= 10 ms" "$imp >= 10.0"
-  check "5 ms relay: min RTT = relay-0 min + 10..11.5 ms" "$imp - $zero >= 10.0 && $imp - $zero <= 11.5"
+  # The lower bound is the absolute one above: the relay's own overhead (in
+  # relay-0's min) varies by tenths of a ms between runs, so it is no floor.
+  check "5 ms relay: min RTT <= relay-0 min + 11.5 ms" "$imp - $zero <= 11.5"
   ab=$(grep 'exit a->b' "$KN_LOGDIR/relay-imp.log") ba=$(grep 'exit b->a' "$KN_LOGDIR/relay-imp.log")
   local lab lba
   lab=$(awk "BEGIN{printf \"%.3f\", 100 * $(sed -n 's/.*(loss=\([0-9]*\).*/\1/p' <<<"$ab") / $(kv received "$ab")}")
