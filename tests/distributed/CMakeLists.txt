@@ -52,14 +52,14 @@ if(TARGET kairos-netping)
 endif()
 
 # Probe writer in one namespace, reader in another: every vendor pair, with
-# and without a relay (5 ms one-way, 1 % loss each way).
+# and without a relay (5 ms one-way, 1 % loss each way). Every test has its own
+# domain id (kairos_reserve_domains), although each runs in namespaces of its own.
 if(TARGET kairos-dds-probe)
-  set(_domain 180)  # 180..: disjoint from the dds (10-45), interop (60-79), system (100-119) and launcher (150-169) tests
   foreach(w ${_vendors})
     foreach(r ${_vendors})
       foreach(mode direct impaired)
+        kairos_reserve_domains(_domain 1)
         kairos_dist_test(probe.${w}-${r}.${mode} 90 probe ${w} ${r} ${mode} ${_domain})
-        math(EXPR _domain "${_domain} + 1")
       endforeach()
     endforeach()
   endforeach()
@@ -72,24 +72,30 @@ if(TARGET kairos AND TARGET kairos-sim AND TARGET kairos-planner AND TARGET kair
   if(_nv EQUAL 2)
     list(APPEND _specs mixed)
   endif()
-  set(_domain 188)
   foreach(v ${_specs})
+    kairos_reserve_domains(_domain 2)
     kairos_dist_test(catch.${v} 240 catch ${v} ${_domain})
     math(EXPR _domain "${_domain} + 1")
     kairos_dist_test(lockstep_impaired.${v} 300 lockstep-impaired ${v} ${_domain})
-    math(EXPR _domain "${_domain} + 1")
+    # retry: the sim names an agent dead when its Status liveliness (400 ms
+    # lease, asserted every 100 ms) lapses, a wall-clock rule even in
+    # lockstep; through the user-space relay on a loaded machine a >400 ms
+    # stall of the relay or an agent happens (seen: both vehicles lost at
+    # once, 0.05x real time), which the test cannot prevent.
+    set_tests_properties(distributed.lockstep_impaired.${v} PROPERTIES LABELS "distributed;retry")
   endforeach()
   list(GET _specs 0 _first)
+  kairos_reserve_domains(_domain 2)
   kairos_dist_test(lockstep_plain.${_first} 240 lockstep-plain ${_first} ${_domain})
   math(EXPR _domain "${_domain} + 1")
   kairos_dist_test(n8.${_first} 300 n8 ${_first} ${_domain})
   if(_nv EQUAL 2)
-    kairos_dist_test(subnets 240 subnets 196)
+    kairos_reserve_domains(_domain 1)
+    kairos_dist_test(subnets 240 subnets ${_domain})
   endif()
   # The README's two-machine procedure across the router, per vendor.
-  set(_domain 197)
   foreach(v ${_vendors})
+    kairos_reserve_domains(_domain 1)
     kairos_dist_test(subnets_run.${v} 240 subnets-run ${v} ${_domain})
-    math(EXPR _domain "${_domain} + 1")
   endforeach()
 endif()
