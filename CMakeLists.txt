@@ -48,6 +48,7 @@ foreach(dir core sim/dynamics sim/world sim/record agent/control agent/pilot pla
     add_subdirectory(${dir})
   endif()
 endforeach()
+include(cmake/KairosInstall.cmake)
 if(KAIROS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -42,7 +42,6 @@ endif()
 
 add_library(kairos_dds STATIC src/factory.cpp)
 target_link_libraries(kairos_dds PUBLIC kairos_dds_api ${CMAKE_DL_LIBS})
-target_compile_definitions(kairos_dds PRIVATE KAIROS_DDS_PLUGIN_DIR="${KAIROS_DDS_PLUGIN_OUTPUT}")
 kairos_warnings(kairos_dds)
 add_library(kairos::dds ALIAS kairos_dds)
 

@@ -8,6 +8,8 @@ add_library(kairos_control STATIC
   src/desired_attitude.cpp
   src/controller.cpp
   src/gains.cpp)
-target_include_directories(kairos_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(kairos_control PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(kairos_control PUBLIC kairos_core)
 kairos_warnings(kairos_control)
+# The name find_package(kairos) gives it (cmake/KairosInstall.cmake).
+add_library(kairos::control ALIAS kairos_control)

@@ -6,8 +6,11 @@
 // every executable linked both vendors and a Cyclone agent carried ~5.5 MB of
 // libfastrtps in its resident set (bench/FINDINGS.md F3).
 //
-// Plugin directory, first match: $KAIROS_DDS_PLUGIN_DIR, <executable dir>/../lib/kairos,
-// the build tree's lib/kairos (compile-time KAIROS_DDS_PLUGIN_DIR).
+// Plugin directory, first match: $KAIROS_DDS_PLUGIN_DIR, then relative to the
+// running executable: <exe dir>/KAIROS_DDS_PLUGIN_RELDIR (the installed layout,
+// bin -> lib/kairos, set by cmake/KairosInstall.cmake) and <exe dir>/../lib/kairos
+// (the build tree: build/bin, build/lib/kairos). No absolute path is compiled in,
+// so a build tree or an install prefix can be moved.
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -17,8 +20,8 @@
 #include "kairos/dds/backend.hpp"
 #include "kairos/dds/dds.hpp"
 
-#ifndef KAIROS_DDS_PLUGIN_DIR
-#define KAIROS_DDS_PLUGIN_DIR ""
+#ifndef KAIROS_DDS_PLUGIN_RELDIR
+#define KAIROS_DDS_PLUGIN_RELDIR "../lib/kairos"
 #endif
 
 namespace kairos::dds {
@@ -39,8 +42,10 @@ std::vector<std::string> plugin_dirs() {
   std::vector<std::string> dirs;
   if (const char* e = std::getenv("KAIROS_DDS_PLUGIN_DIR"); e != nullptr && *e != '\0') dirs.emplace_back(e);
   const std::string ed = exe_dir();
-  if (!ed.empty()) dirs.push_back(ed + "/../lib/kairos");
-  if (*KAIROS_DDS_PLUGIN_DIR != '\0') dirs.emplace_back(KAIROS_DDS_PLUGIN_DIR);
+  if (!ed.empty()) {
+    dirs.push_back(ed + "/" KAIROS_DDS_PLUGIN_RELDIR);
+    if (dirs.back() != ed + "/../lib/kairos") dirs.push_back(ed + "/../lib/kairos");
+  }
   return dirs;
 }
 

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <thread>
 
-#include "exit_codes.hpp"
 #include "kairos/node/common.hpp"
+#include "kairos/node/exit_codes.hpp"
 #include "supervisor.hpp"
 
 namespace kairos::launch {
@@ -112,7 +112,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
   const std::string logs = o.out_dir + "/logs";
   if (!node::make_dirs(logs)) {
     std::fprintf(stderr, "kairos: cannot create %s\n", logs.c_str());
-    return kExitUsage;
+    return node::kExitUsage;
   }
   auto vendor = [&](const std::string& specific) { return !specific.empty() ? specific : d.dds; };
   auto common = [&](const std::string& v) {
@@ -150,7 +150,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos: %s\n", e.what());
-    return kExitMiddleware;
+    return node::kExitMiddleware;
   }
   if (o.progress || d.only_set)
     std::fprintf(stderr, "kairos: domain %d, %zu process(es) started; logs in %s\n", domain, sup.children().size(),
@@ -161,7 +161,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
   const double budget = d.timeout_s > 0 ? d.timeout_s
                                         : 120.0 + (d.mode == "realtime" ? 3.0 * s.duration_s / d.rate : 20.0 * s.duration_s);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(budget);
-  int code = kExitOk;
+  int code = node::kExitOk;
   std::string fatal;
   for (;;) {
     sup.poll();
@@ -169,11 +169,11 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       sup.stop_all(std::chrono::milliseconds(1500));
       // No plot here: Ctrl-C means stop now; `/usr/bin/python3 tools/plot_run.py DIR` renders it later.
       std::fprintf(stderr, "kairos: interrupted; every process stopped, data so far kept in %s\n", o.out_dir.c_str());
-      return kExitInterrupted;
+      return node::kExitInterrupted;
     }
     if (std::chrono::steady_clock::now() > deadline) {
       fatal = "run exceeded its " + std::to_string(static_cast<int>(budget)) + " s budget (raise --timeout-s); stopped";
-      code = kExitMiddleware;
+      code = node::kExitMiddleware;
       break;
     }
     if (sim != SIZE_MAX) {
@@ -181,7 +181,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       if (planner != SIZE_MAX && !sup.children()[planner].running && sup.children()[planner].exit_code >= 2) {
         fatal = "planner failed (exit " + std::to_string(sup.children()[planner].exit_code) +
                 "): " + last_line(sup.children()[planner].log_path);
-        code = kExitMiddleware;
+        code = node::kExitMiddleware;
         break;
       }
     } else if (!sup.any_running()) {
@@ -191,10 +191,10 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
   }
   if (fatal.empty() && sim != SIZE_MAX) {
     const Child& c = sup.children()[sim];
-    if (c.exit_code == kExitOk || c.exit_code == kExitCriteria) {
+    if (c.exit_code == node::kExitOk || c.exit_code == node::kExitCriteria) {
       code = c.exit_code;
     } else {
-      code = c.exit_code == kExitUsage ? kExitUsage : kExitMiddleware;
+      code = c.exit_code == node::kExitUsage ? node::kExitUsage : node::kExitMiddleware;
       fatal = "kairos-sim failed (exit " + std::to_string(c.exit_code) + "): " + last_line(c.log_path);
     }
     // Let the planner report and the agents finish their last step.

@@ -10,8 +10,9 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "exit_codes.hpp"
 #include "kairos/agent/pilot.hpp"
+#include "kairos/node/common.hpp"
+#include "kairos/node/exit_codes.hpp"
 #include "kairos/record/metrics_json.hpp"
 #include "kairos/record/recorder.hpp"
 #include "kairos/world/world.hpp"
@@ -31,7 +32,7 @@ bool render_plot(const std::string& dir) {
   const char* py_env = std::getenv("KAIROS_PYTHON");
   const char* script_env = std::getenv("KAIROS_PLOT_SCRIPT");
   const std::string py = py_env ? py_env : "/usr/bin/python3";
-  const std::string script = script_env ? script_env : KAIROS_TOOLS_DIR "/plot_run.py";
+  const std::string script = script_env ? script_env : node::data_dir() + "/plot_run.py";
   const pid_t pid = fork();
   if (pid < 0) return false;
   if (pid == 0) {
@@ -121,8 +122,8 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
   record::write_metrics_json(o.out_dir + "/metrics.json", info, m);
   if (o.plot) render_plot(o.out_dir);
 
-  if (exit_reason == "interrupted") return kExitInterrupted;
-  return info.success ? kExitOk : kExitCriteria;
+  if (exit_reason == "interrupted") return node::kExitInterrupted;
+  return info.success ? node::kExitOk : node::kExitCriteria;
 }
 
 }  // namespace kairos::launch

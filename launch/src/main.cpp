@@ -10,11 +10,11 @@
 #include <cstring>
 #include <string>
 
-#include "exit_codes.hpp"
 #include "distributed.hpp"
 #include "inprocess.hpp"
 #include "kairos/dds/dds.hpp"
 #include "kairos/node/common.hpp"
+#include "kairos/node/exit_codes.hpp"
 #include "kairos/scenario/scenario.hpp"
 
 namespace {
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : launch::kExitUsage;
+    return rc == 0 ? 0 : node::kExitUsage;
   }
   if (!seed_text.empty()) {
     try {
@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
       opt.has_seed = true;
     } catch (const std::exception&) {
       std::fprintf(stderr, "kairos: --seed '%s' is not a whole number (use e.g. --seed 7)\n", seed_text.c_str());
-      return launch::kExitUsage;
+      return node::kExitUsage;
     }
   }
   opt.plot = !no_plot;
@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
     if (!kairos::node::make_dirs(opt.out_dir)) {
       std::fprintf(stderr, "kairos: cannot create run directory '%s': %s (choose another with --out)\n",
                    opt.out_dir.c_str(), std::strerror(errno));
-      return launch::kExitUsage;
+      return node::kExitUsage;
     }
     if (inprocess) {
       const int rc = launch::run_inprocess(s, opt, g_stop);
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
       }
       if (used != domain_text.size() || d < 0 || d > 232) {
         std::fprintf(stderr, "kairos: --domain '%s' is not a DDS domain id (use 0-232)\n", domain_text.c_str());
-        return launch::kExitUsage;
+        return node::kExitUsage;
       }
       dist.domain = d;
     }
@@ -116,11 +116,11 @@ int main(int argc, char** argv) {
       const std::string err = launch::parse_only(only, rs.agents, dist);
       if (!err.empty()) {
         std::fprintf(stderr, "kairos: %s\n", err.c_str());
-        return launch::kExitUsage;
+        return node::kExitUsage;
       }
       if (dist.domain < 0) {
         std::fprintf(stderr, "kairos: --only needs --domain N, the same on every host of the run\n");
-        return launch::kExitUsage;
+        return node::kExitUsage;
       }
     }
     for (const std::string& f : faults) {
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
       }
       if (colon == std::string::npos || id >= rs.agents) {
         std::fprintf(stderr, "kairos: --fault '%s' must be ID:SPEC with ID < %zu\n", f.c_str(), rs.agents);
-        return launch::kExitUsage;
+        return node::kExitUsage;
       }
       dist.faults[id] = f.substr(colon + 1);
     }
@@ -142,12 +142,12 @@ int main(int argc, char** argv) {
     return launch::run_distributed(s, opt, dist, g_stop);
   } catch (const scenario::ScenarioError& e) {
     std::fprintf(stderr, "kairos: %s\n", e.what());
-    return launch::kExitUsage;
+    return node::kExitUsage;
   } catch (const dds::Error& e) {
     std::fprintf(stderr, "kairos: %s\n", e.what());
-    return launch::kExitUsage;
+    return node::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos: error: %s\n", e.what());
-    return launch::kExitMiddleware;
+    return node::kExitMiddleware;
   }
 }

@@ -170,6 +170,8 @@ std::vector<Section> Section::list(const std::string& key) {
   return out;
 }
 
+void Section::skip(const std::string& key) { used_.insert(key); }
+
 void Section::finish() const {
   if (absent(node_) || !node_.IsMap()) return;
   for (const auto& kv : node_) {

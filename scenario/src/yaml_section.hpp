@@ -5,12 +5,21 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <set>
 #include <string>
 #include <vector>
 
-#include "kairos/scenario/scenario.hpp"
+#include "kairos/scenario/core.hpp"
+
+namespace kairos::control {
+struct ControllerParams;
+}
+
+namespace kairos::scenario {
+struct SimScenario;
+}
 
 namespace kairos::scenario::detail {
 
@@ -30,6 +39,8 @@ class Section {
   Eigen::Matrix3d mat3(const std::string& key, const Eigen::Matrix3d& fallback);
   Section section(const std::string& key);  ///< empty mapping when absent
   std::vector<Section> list(const std::string& key);
+  /// Accepts `key` unread (a section another view reads).
+  void skip(const std::string& key);
   /// Throws on the first key that no read asked for.
   void finish() const;
 
@@ -42,5 +53,18 @@ class Section {
   std::string path_, file_;
   std::set<std::string> used_;
 };
+
+/// The file's text; throws ScenarioError naming the path when unreadable.
+std::string read_file(const std::string& path);
+
+/// Parses a scenario document: the core sections into `core`, then the view's
+/// own sections with `view(top)`; the sections of the other views are accepted
+/// unread. Throws ScenarioError.
+void parse_document(const std::string& yaml_text, const std::string& name, Core& core,
+                    const std::function<void(Section& top)>& view);
+
+/// The view sections (sim.cpp, agent.cpp), shared with the whole-file parse.
+void parse_sim_sections(Section& top, SimScenario& s);
+void parse_controller_section(Section& top, control::ControllerParams& p);
 
 }  // namespace kairos::scenario::detail

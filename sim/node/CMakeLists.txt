@@ -1,8 +1,10 @@
 # kairos-sim: the plant process (World + Recorder behind DDS). Never links the
-# controller (kairos_control / kairos_pilot).
+# controller (kairos_control / kairos_pilot): its scenario view is
+# kairos_scenario_sim. tests/boundaries fails when controller code reaches
+# the executable.
 add_library(kairos_sim_node STATIC src/sim_node.cpp)
 target_include_directories(kairos_sim_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(kairos_sim_node PUBLIC kairos_world kairos_record kairos_scenario kairos_wire kairos_node_common
+target_link_libraries(kairos_sim_node PUBLIC kairos_world kairos_record kairos_scenario_sim kairos_wire kairos_node_common
   kairos_dds PRIVATE nlohmann_json::nlohmann_json)
 kairos_warnings(kairos_sim_node)
 

@@ -13,7 +13,7 @@
 
 #include "agent_node.hpp"
 #include "kairos/node/common.hpp"
-#include "kairos/scenario/scenario.hpp"
+#include "kairos/scenario/agent.hpp"
 
 int main(int argc, char** argv) {
   using namespace kairos;
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   o.dispatch = dispatch == "thread" ? agent_node::Dispatch::kThread : agent_node::Dispatch::kListener;
   const auto& stop = node::install_stop_handlers();
   try {
-    const scenario::Scenario s = scenario::load(scenario_path);
+    const scenario::AgentScenario s = scenario::load_agent(scenario_path);
     // Model-free: the controller section, dt and duration only.
     o.controller = s.controller;
     o.dt_s = s.dt_s;

@@ -58,6 +58,12 @@ std::string self_dir() {
   return p.substr(0, p.find_last_of('/'));
 }
 
+#ifndef KAIROS_DATA_RELDIR
+#define KAIROS_DATA_RELDIR "../share/kairos"
+#endif
+
+std::string data_dir() { return self_dir() + "/" KAIROS_DATA_RELDIR; }
+
 int parse_cli(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;
   const auto& stop = node::install_stop_handlers();
   try {
-    o.scenario = scenario::load(scenario_path);
+    o.scenario = scenario::load_core(scenario_path);
     o.vendor = dds::resolve_vendor(dds_flags.dds);
     o.domain = dds_flags.domain;
   } catch (const std::exception& e) {

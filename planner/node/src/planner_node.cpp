@@ -38,7 +38,7 @@ void write_json(const std::string& path, const nlohmann::json& j) {
 }  // namespace
 
 int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
-  const scenario::Scenario& s = o.scenario;
+  const scenario::Core& s = o.scenario;
   const std::size_t n = o.agents;
   const std::size_t chunks = wire::swarm_chunks(n);
   const std::uint64_t steps = scenario::last_step(s);

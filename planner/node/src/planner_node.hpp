@@ -10,12 +10,12 @@
 #include <string>
 
 #include "kairos/dds/dds.hpp"
-#include "kairos/scenario/scenario.hpp"
+#include "kairos/scenario/core.hpp"
 
 namespace kairos::planner_node {
 
 struct PlannerOptions {
-  scenario::Scenario scenario;
+  scenario::Core scenario;
   std::size_t agents = 0;
   dds::Vendor vendor = dds::Vendor::Cyclone;
   int domain = 0;

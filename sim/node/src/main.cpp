@@ -11,7 +11,7 @@
 #include <cstring>
 
 #include "kairos/node/common.hpp"
-#include "kairos/scenario/scenario.hpp"
+#include "kairos/scenario/sim.hpp"
 #include "sim_node.hpp"
 
 int main(int argc, char** argv) {
@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;
   const auto& stop = node::install_stop_handlers();
   try {
-    o.scenario = scenario::load(scenario_path);
+    o.scenario = scenario::load_sim(scenario_path);
     o.agents = agents;
     o.seed = o.scenario.seed;
     if (!seed_text.empty()) {

@@ -68,7 +68,7 @@ const char* phase_name(std::uint8_t p) {
 }  // namespace
 
 SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop) : o_(std::move(o)), stop_(stop) {
-  const scenario::Scenario& s = o_.scenario;
+  const scenario::SimScenario& s = o_.scenario;
   n_ = o_.agents;
   steps_ = scenario::last_step(s);
   initial_ = scenario::initial_states(s, n_, o_.seed);
@@ -470,7 +470,7 @@ void SimNode::run_realtime(std::vector<core::Command>& commands, std::string& ex
 }
 
 int SimNode::run() {
-  const scenario::Scenario& s = o_.scenario;
+  const scenario::SimScenario& s = o_.scenario;
   const int rc_start = start();
   const std::string metrics_path = o_.out_dir + "/metrics.json";
   record::RunInfo info;

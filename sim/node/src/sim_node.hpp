@@ -17,7 +17,7 @@
 
 #include "kairos/dds/dds.hpp"
 #include "kairos/record/recorder.hpp"
-#include "kairos/scenario/scenario.hpp"
+#include "kairos/scenario/sim.hpp"
 #include "kairos/world/world.hpp"
 
 namespace kairos::sim_node {
@@ -25,7 +25,7 @@ namespace kairos::sim_node {
 enum class Mode { kLockstep, kRealtime };
 
 struct SimOptions {
-  scenario::Scenario scenario;
+  scenario::SimScenario scenario;
   std::size_t agents = 0;
   std::uint64_t seed = 0;
   Mode mode = Mode::kLockstep;

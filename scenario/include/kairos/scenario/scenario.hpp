@@ -1,95 +1,19 @@
-// Scenario files (scenarios/*.yaml): loading, validation and the derived run
-// set-up (initial conditions for N vehicles, the world configuration).
-// Every mistake in a file is reported as one line naming the file, the key
-// and the fix; unknown keys are errors (with the closest valid key).
+// A whole scenario file (see core.hpp): what the in-process runner, which is
+// plant and controller in one process, reads. Every section is checked.
 #pragma once
 
-#include <cstdint>
-#include <stdexcept>
-#include <string>
-#include <vector>
-
 #include "kairos/control/controller.hpp"
-#include "kairos/plan/mission.hpp"
-#include "kairos/record/recorder.hpp"
-#include "kairos/world/world.hpp"
+#include "kairos/scenario/sim.hpp"
 
 namespace kairos::scenario {
 
-/// A bad scenario file or a bad request against it (exit code 3).
-class ScenarioError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// One vehicle's initial condition as written in the file.
-struct InitialCondition {
-  Eigen::Vector3d position_w_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d velocity_w_mps = Eigen::Vector3d::Zero();
-  double roll_deg = 0.0, pitch_deg = 0.0, yaw_deg = 0.0;
-  Eigen::Vector3d rates_b_radps = Eigen::Vector3d::Zero();
-};
-
-/// How initial conditions are drawn when more vehicles are asked for than
-/// the file lists (seeded, so a run is reproducible).
-struct SpawnSpec {
-  double ring_gap_min_m = 1.0;   ///< radial distance outside the contact ring, min [m]
-  double ring_gap_max_m = 3.0;   ///< ... and max [m]
-  double altitude_jitter_m = 0.5;
-  double tilt_max_deg = 15.0;
-  double yaw_max_deg = 120.0;
-  double rate_max_radps = 0.5;
-};
-
-enum class MissionType { kCatch, kTrack };
-
-struct Scenario {
-  std::string name;        ///< file stem, e.g. "catch"
-  std::string path;
-  std::string description;
-  // sim
-  double dt_s = 1e-3;
-  double duration_s = 10.0;
-  std::uint64_t seed = 1;
-  double log_hz = 1000.0;  ///< trajectory.csv rows per simulated second
-  // plant (the controller never sees these)
-  dynamics::AirframeParams airframe;
-  dynamics::DisturbanceParams disturbance;
-  dynamics::NoiseParams noise;
-  // controller (model-free)
-  control::ControllerParams controller;
-  // mission
-  MissionType mission = MissionType::kCatch;
-  plan::CatchMission catch_mission;
-  plan::TrackMission track_mission;
-  std::vector<InitialCondition> vehicles;
-  SpawnSpec spawn;
-  std::size_t default_agents = 1;
-  record::SuccessCriteria success;
-
-  double t_b_s() const;
+struct Scenario : SimScenario {
+  control::ControllerParams controller;  ///< model-free gains (agent.hpp's section)
 };
 
 /// Loads and validates a scenario file. Throws ScenarioError.
 Scenario load(const std::string& path);
 /// Same, from YAML text (the name is used in messages).
 Scenario parse(const std::string& yaml_text, const std::string& name);
-
-/// Initial states for n vehicles: the listed ones when n <= their number,
-/// otherwise n drawn from the spawn annulus with the given seed.
-std::vector<core::VehicleState> initial_states(const Scenario& s, std::size_t n, std::uint64_t seed);
-
-/// Plans for n vehicles starting from `initial` (catch: ring + CAPT assignment).
-plan::PlanResult make_plans(const Scenario& s, const std::vector<core::VehicleState>& initial);
-
-/// Last step index of a run: duration / dt (every process computes it so).
-std::uint64_t last_step(const Scenario& s);
-/// trajectory.csv decimation: every n-th step. `log_hz` > 0 is the user's
-/// rate; otherwise the scenario's, thinned to 100 Hz above 16 vehicles and to
-/// 2 Hz above 100, so that a large swarm's run directory stays small.
-std::uint64_t log_every(const Scenario& s, double log_hz, std::size_t agents);
-
-/// The sim's world for n vehicles.
-world::WorldConfig world_config(const Scenario& s, const std::vector<core::VehicleState>& initial, std::uint64_t seed);
 
 }  // namespace kairos::scenario

@@ -8,15 +8,9 @@
 #include <cstdint>
 #include <string>
 
-#include "exit_codes.hpp"  // launch/src/exit_codes.hpp: kExitOk, kExitCriteria, ...
+#include "kairos/node/exit_codes.hpp"
 
 namespace kairos::node {
-
-using launch::kExitCriteria;
-using launch::kExitInterrupted;
-using launch::kExitMiddleware;
-using launch::kExitOk;
-using launch::kExitUsage;
 
 /// --dds and --domain, as every kairos executable spells them.
 struct DdsFlags {
@@ -35,6 +29,9 @@ bool make_dirs(const std::string& path);
 
 /// Directory of the running executable (/proc/self/exe), "." if unknown.
 std::string self_dir();
+/// kairos's data (plot_run.py, scenarios/), relative to the executable:
+/// <prefix>/share/kairos when installed, build/share/kairos in the build tree.
+std::string data_dir();
 
 /// Parses argv with CLI11; returns -1 to go on, else the exit code to return
 /// (0 for --help, kExitUsage with a one-line message for a bad command line).

@@ -1,7 +1,8 @@
-// Exit codes of every kairos executable (DESIGN.md, "Processes").
+// Exit codes of the kairos executables: the launcher (kairos), kairos-sim,
+// kairos-agent and kairos-planner.
 #pragma once
 
-namespace kairos::launch {
+namespace kairos::node {
 
 enum ExitCode : int {
   kExitOk = 0,          ///< ran, and the scenario's success criteria hold
@@ -11,4 +12,4 @@ enum ExitCode : int {
   kExitInterrupted = 130,  ///< stopped by SIGINT/SIGTERM; data so far kept
 };
 
-}  // namespace kairos::launch
+}  // namespace kairos::node

@@ -1,8 +1,12 @@
-// The `controller:` section of a scenario file -> control::ControllerParams.
-// Units and meaning of every field: agent/control/include/kairos/control/*.hpp.
+// The agent's view (agent.hpp): the `controller:` section of a scenario file
+// -> control::ControllerParams. Units and meaning of every field:
+// agent/control/include/kairos/control/*.hpp.
+#include "kairos/scenario/agent.hpp"
+
 #include "yaml_section.hpp"
 
-namespace kairos::scenario::detail {
+namespace kairos::scenario {
+namespace detail {
 
 namespace {
 control::Switching switching(Section& s, control::Switching fallback) {
@@ -11,7 +15,8 @@ control::Switching switching(Section& s, control::Switching fallback) {
 }
 }  // namespace
 
-void parse_controller_section(Section& c, control::ControllerParams& p) {
+void parse_controller_section(Section& top, control::ControllerParams& p) {
+  Section c = top.section("controller");
   const std::string preset = c.choice("preset", "catch", {"catch", "aggressive"});
   p = preset == "catch" ? control::catch_gains() : control::aggressive_gains();
 
@@ -70,6 +75,17 @@ void parse_controller_section(Section& c, control::ControllerParams& p) {
   D.upright_none = des.number("upright_none", D.upright_none, -1.0, 1.0);
   if (!(D.upright_none < D.upright_full)) des.fail("upright_none", "must be below upright_full");
   des.finish();
+  c.finish();
 }
 
-}  // namespace kairos::scenario::detail
+}  // namespace detail
+
+AgentScenario parse_agent(const std::string& text, const std::string& name) {
+  AgentScenario s;
+  detail::parse_document(text, name, s, [&](detail::Section& top) { detail::parse_controller_section(top, s.controller); });
+  return s;
+}
+
+AgentScenario load_agent(const std::string& path) { return parse_agent(detail::read_file(path), path); }
+
+}  // namespace kairos::scenario

@@ -1,0 +1,96 @@
+// Scenario files (scenarios/*.yaml), the part every process reads: the run
+// (dt, duration, seed, logging), the mission, the vehicles' initial
+// conditions and the success criteria, and what is derived from them (initial states, plans, steps).
+//
+// Each process loads its own view of a file and links only that view:
+//   core.hpp      Core           the planner
+//   sim.hpp       SimScenario    kairos-sim: Core + plant
+//   agent.hpp     AgentScenario  kairos-agent: Core + controller
+//   scenario.hpp  Scenario       the in-process runner: everything
+// A view checks its own sections and the core ones; the sections of the other
+// views are accepted unread (the launcher, which reads all, rejects them).
+// Every mistake in a file is reported as one line naming the file, the key
+// and the fix; unknown keys are errors (with the closest valid key).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "kairos/core/state.hpp"
+#include "kairos/plan/mission.hpp"
+#include "kairos/record/recorder.hpp"
+
+namespace kairos::scenario {
+
+/// A bad scenario file or a bad request against it (exit code 3).
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One vehicle's initial condition as written in the file.
+struct InitialCondition {
+  Eigen::Vector3d position_w_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_w_mps = Eigen::Vector3d::Zero();
+  double roll_deg = 0.0, pitch_deg = 0.0, yaw_deg = 0.0;
+  Eigen::Vector3d rates_b_radps = Eigen::Vector3d::Zero();
+};
+
+/// How initial conditions are drawn when more vehicles are asked for than
+/// the file lists (seeded, so a run is reproducible).
+struct SpawnSpec {
+  double ring_gap_min_m = 1.0;   ///< radial distance outside the contact ring, min [m]
+  double ring_gap_max_m = 3.0;   ///< ... and max [m]
+  double altitude_jitter_m = 0.5;
+  double tilt_max_deg = 15.0;
+  double yaw_max_deg = 120.0;
+  double rate_max_radps = 0.5;
+};
+
+enum class MissionType { kCatch, kTrack };
+
+/// The sections every view reads: sim, mission, vehicles, agents, spawn, success.
+struct Core {
+  std::string name;        ///< file stem, e.g. "catch"
+  std::string path;
+  std::string description;
+  // sim
+  double dt_s = 1e-3;
+  double duration_s = 10.0;
+  std::uint64_t seed = 1;
+  double log_hz = 1000.0;  ///< trajectory.csv rows per simulated second
+  // mission
+  MissionType mission = MissionType::kCatch;
+  plan::CatchMission catch_mission;
+  plan::TrackMission track_mission;
+  std::vector<InitialCondition> vehicles;
+  SpawnSpec spawn;
+  std::size_t default_agents = 1;
+  record::SuccessCriteria success;
+
+  double t_b_s() const;
+};
+
+/// Loads and validates the core sections of a scenario file. Throws ScenarioError.
+Core load_core(const std::string& path);
+/// Same, from YAML text (the name is used in messages).
+Core parse_core(const std::string& yaml_text, const std::string& name);
+
+/// Initial states for n vehicles: the listed ones when n <= their number,
+/// otherwise n drawn from the spawn annulus with the given seed.
+std::vector<core::VehicleState> initial_states(const Core& s, std::size_t n, std::uint64_t seed);
+
+/// Plans for n vehicles starting from `initial` (catch: ring + CAPT assignment).
+plan::PlanResult make_plans(const Core& s, const std::vector<core::VehicleState>& initial);
+
+/// Last step index of a run: duration / dt (every process computes it so).
+std::uint64_t last_step(const Core& s);
+/// trajectory.csv decimation: every n-th step. `log_hz` > 0 is the user's
+/// rate; otherwise the scenario's, thinned to 100 Hz above 16 vehicles and to
+/// 2 Hz above 100, so that a large swarm's run directory stays small.
+std::uint64_t log_every(const Core& s, double log_hz, std::size_t agents);
+
+}  // namespace kairos::scenario
