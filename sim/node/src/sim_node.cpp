@@ -200,7 +200,7 @@ record::ExitReason SimNode::run_realtime() {
 }
 
 int SimNode::run() {
-  const scenario::Scenario& s = o_.scenario;
+  const scenario::SimScenario& s = o_.scenario;
   const std::string metrics_path = o_.out_dir + "/metrics.json";
   record::RunInfo info;
   info.scenario = s.name;

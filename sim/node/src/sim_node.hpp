@@ -18,7 +18,7 @@
 #include "kairos/loss/loss_detector.hpp"
 #include "kairos/record/metrics_json.hpp"
 #include "kairos/record/recorder.hpp"
-#include "kairos/scenario/scenario.hpp"
+#include "kairos/scenario/sim.hpp"
 #include "kairos/world/world.hpp"
 #include "transport.hpp"
 #include "transport_stats.hpp"
@@ -28,7 +28,7 @@ namespace kairos::sim_node {
 enum class Mode { kLockstep, kRealtime };
 
 struct SimOptions {
-  scenario::Scenario scenario;
+  scenario::SimScenario scenario;
   std::size_t agents = 0;
   std::uint64_t seed = 0;
   Mode mode = Mode::kLockstep;
