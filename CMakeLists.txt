@@ -25,6 +25,22 @@ option(KAIROS_BUILD_BENCH "Build the benchmarks" ON)
 # of the same expression.
 add_compile_options(-ffp-contract=off)
 
+# Sanitizer builds: -DKAIROS_SANITIZE=address,undefined or =thread (one build
+# directory each; the suppressions for uninstrumented vendor code are in
+# tests/sanitizers/). UB findings abort so a test fails rather than logs.
+set(KAIROS_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
+if(KAIROS_SANITIZE)
+  if(KAIROS_SANITIZE MATCHES "thread" AND KAIROS_SANITIZE MATCHES "address")
+    message(FATAL_ERROR "KAIROS_SANITIZE: thread cannot be combined with address; use two build directories")
+  endif()
+  set(_kairos_san -fsanitize=${KAIROS_SANITIZE} -fno-omit-frame-pointer)
+  if(KAIROS_SANITIZE MATCHES "undefined")
+    list(APPEND _kairos_san -fno-sanitize-recover=undefined)
+  endif()
+  add_compile_options(${_kairos_san})
+  add_link_options(${_kairos_san})
+endif()
+
 function(kairos_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual

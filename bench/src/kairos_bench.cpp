@@ -413,7 +413,7 @@ int cmd_latency(const LatencyOptions& o_in) {
                   {"ratio_p99_met", j["ratio_p99"].get<double>() <= 1.5}};
   j["per_round"] = rounds;
   j["ddsperf"] = dp;
-  j["method"] = "kairos: kairos-sim + kairos-planner + kairos-agent (listener dispatch), lockstep, 1 vehicle; "
+  j["method"] = "kairos: kairos-sim + kairos-planner + kairos-agent (main-thread dispatch), lockstep, 1 vehicle; "
                 "rtt = sim's listener receive time of Command k - VehicleState k stamp_ns (CLOCK_MONOTONIC at write). "
                 "raw: kairos-bench-raw-" + o.dds + " ping/pong, same types/QoS/layout. Rounds alternate order.";
   j["host"] = {{"nproc", std::thread::hardware_concurrency()}};

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -17,6 +18,14 @@
 
 namespace kairos::test {
 
+/// The factor every process timeout is stretched by: KAIROS_TEST_TIMEOUT_SCALE
+/// (set for the sanitizer builds by tests/sanitizers/sanitizers.cmake), else 1.
+inline double timeout_scale() {
+  const char* v = std::getenv("KAIROS_TEST_TIMEOUT_SCALE");
+  const double s = v ? std::atof(v) : 1.0;
+  return s >= 1.0 ? s : 1.0;
+}
+
 struct ProcessResult {
   int exit_code = -1;     ///< exit status, or 128 + signal
   bool timed_out = false;
@@ -24,7 +33,7 @@ struct ProcessResult {
 };
 
 /// Runs argv (argv[0] an absolute path) with environment additions, killing
-/// its whole process group after `timeout`.
+/// its whole process group after `timeout` (times timeout_scale()).
 inline ProcessResult run_process(const std::vector<std::string>& argv, std::chrono::seconds timeout,
                                  const std::vector<std::string>& env = {}) {
   const std::string log = "/tmp/kairos-test-" + std::to_string(getpid()) + "-" +
@@ -43,7 +52,8 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, std::chro
     _exit(127);
   }
   ProcessResult r;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(timeout * timeout_scale());
   int status = 0;
   for (;;) {
     const pid_t w = waitpid(pid, &status, WNOHANG);

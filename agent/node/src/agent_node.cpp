@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "kairos/dds/topics.hpp"
 #include "kairos/node/common.hpp"
 #include "kairos/wire/wire.hpp"
 
@@ -16,6 +17,9 @@ namespace kairos::agent_node {
 
 namespace msg = dds::msg;
 using namespace std::chrono_literals;
+
+// The longest wait between two liveliness/timeout checks.
+constexpr auto kPollPeriod = 50ms;
 
 std::optional<Fault> parse_fault(const std::string& text) {
   Fault f;
@@ -43,36 +47,25 @@ AgentNode::AgentNode(AgentOptions o, const std::atomic<bool>& stop) : o_(std::mo
   dds::ParticipantOptions po;
   po.name = "kairos-agent-" + std::to_string(o_.id);
   p_ = dds::make_participant(o_.vendor, o_.domain, po);
-  const std::string base = "kairos/vehicle/" + std::to_string(o_.id);
-  status_w_ = p_->create_writer<msg::AgentStatus>("kairos/status", dds::QosProfile::Status);
-  plan_r_ = p_->create_reader<msg::Plan>("kairos/plan", dds::QosProfile::Plan);
-  cmd_w_ = p_->create_writer<msg::Command>(base + "/command", dds::QosProfile::Command);
-  state_r_ = p_->create_reader<msg::VehicleState>(base + "/state", dds::QosProfile::State);
-}
-
-AgentNode::~AgentNode() {
-  state_r_.on_data({});
-  worker_stop_ = true;
-  cv_.notify_all();
-  if (worker_.joinable()) worker_.join();
+  status_w_ = dds::topics::kStatus.writer(*p_);
+  plan_r_ = dds::topics::kPlan.reader(*p_);
+  cmd_w_ = dds::topics::vehicle_command(o_.id).writer(*p_);
+  state_r_ = dds::topics::vehicle_state(o_.id).reader(*p_);
 }
 
 void AgentNode::publish_status(std::uint8_t phase, const std::string& note) {
   msg::AgentStatus st;
   st.id = o_.id;
   st.phase = phase;
-  {
-    std::lock_guard<std::mutex> l(mu_);
-    st.step = handled_;
-  }
+  st.step = last_step_;
   st.set_note(note);
   status_w_.write(st);
   last_assert_ns_ = dds::monotonic_ns();  // a write asserts a manual-liveliness writer too
 }
 
 // The sim tells a dead agent from a live one by the Status writer's liveliness
-// (MANUAL_BY_TOPIC, 400 ms lease; see dds.hpp): every loop of this main thread
-// wakes at least every 50 ms and calls this.
+// (MANUAL_BY_TOPIC, 400 ms lease; see dds.hpp): every wait of this thread
+// lasts at most kPollPeriod and is followed by this.
 void AgentNode::keep_alive() {
   const std::int64_t now = dds::monotonic_ns();
   if (now - last_assert_ns_ < std::chrono::nanoseconds(dds::kStatusAssertPeriod).count()) return;
@@ -85,7 +78,7 @@ int AgentNode::wait_plan() {
   std::uint32_t seen_n = 0;
   while (std::chrono::steady_clock::now() < deadline) {
     if (stop_.load()) return node::kExitInterrupted;
-    plan_r_.wait_for_data(50ms);
+    plan_r_.wait_for_data(kPollPeriod);
     keep_alive();
     while (auto pl = plan_r_.take_one()) {
       seen_n = pl->n_vehicles;
@@ -124,13 +117,8 @@ void AgentNode::drain_states() {
 }
 
 void AgentNode::handle(const msg::VehicleState& s) {
-  std::lock_guard<std::mutex> hl(handle_mu_);
-  const std::int64_t now = dds::monotonic_ns();
-  {
-    std::lock_guard<std::mutex> l(mu_);
-    first_state_ = true;
-    last_state_ns_ = now;
-  }
+  first_state_ = true;
+  last_state_ns_ = dds::monotonic_ns();
   if (hung_) return;
   if (has_last_ && s.step <= last_step_) {
     // The sim re-sent a state it holds no answer to (lost sample): repeat ours.
@@ -170,88 +158,60 @@ void AgentNode::handle(const msg::VehicleState& s) {
   cmd_w_.write(last_cmd_);
   has_last_ = true;
   last_step_ = s.step;
-  bool finished = false;
-  {
-    std::lock_guard<std::mutex> l(mu_);
-    handled_ = s.step;
-    finished = s.step >= steps_;
-    if (finished) done_ = true;
+  if (s.step >= steps_) done_ = true;
+}
+
+// Ready only when this side has matched the sim too. The sim starts when
+// *its* writer and reader see us; discovery is not symmetric in time, and
+// with dozens of participants on a loaded host (Fast DDS, N = 64) our reader
+// could still be unmatched 2 s later, so the sim's first state went unanswered
+// and every vehicle was declared hung at step 0. States arriving meanwhile are
+// answered.
+int AgentNode::wait_matched() {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o_.plan_timeout_s);
+  for (;;) {
+    drain_states();
+    if (state_r_.matched_count() >= 1 && cmd_w_.matched_count() >= 1) return -1;
+    if (stop_.load()) return node::kExitInterrupted;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      std::fprintf(stderr,
+                   "kairos-agent: vehicle %u: plan received, but the sim's state/command topics did not match within "
+                   "%.0f s (is kairos-sim running on domain %d with --agents > %u?)\n",
+                   o_.id, o_.plan_timeout_s, o_.domain, o_.id);
+      return node::kExitMiddleware;
+    }
+    state_r_.wait_for_data(10ms);
+    keep_alive();
   }
-  if (finished) cv_.notify_all();
 }
 
 int AgentNode::run() {
   publish_status(msg::AgentStatus::kWaitingPlan, "waiting for plan");
   if (const int rc = wait_plan(); rc >= 0) return rc;
-
-  if (o_.dispatch == Dispatch::kListener) {
-    // Low-latency path: the middleware thread runs the controller and writes.
-    state_r_.on_data([this] { drain_states(); });
-  } else {
-    state_r_.on_data([this] {
-      {
-        std::lock_guard<std::mutex> l(mu_);
-        data_pending_ = true;
-      }
-      cv_.notify_all();
-    });
-    worker_ = std::thread([this] {
-      while (!worker_stop_.load()) {
-        {
-          std::unique_lock<std::mutex> l(mu_);
-          cv_.wait_for(l, 50ms, [this] { return data_pending_ || worker_stop_.load(); });
-          data_pending_ = false;
-        }
-        drain_states();
-      }
-    });
-  }
-  drain_states();  // a state may already be queued
-  // Ready only when this side has matched the sim too. The sim starts when
-  // *its* writer and reader see us; discovery is not symmetric in time, and
-  // with dozens of participants on a loaded host (Fast DDS, N = 64) our reader
-  // could still be unmatched 2 s later, so the sim's first state went unanswered
-  // and every vehicle was declared hung at step 0.
-  {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o_.plan_timeout_s);
-    while (state_r_.matched_count() < 1 || cmd_w_.matched_count() < 1) {
-      if (stop_.load()) return node::kExitInterrupted;
-      if (std::chrono::steady_clock::now() >= deadline) {
-        std::fprintf(stderr,
-                     "kairos-agent: vehicle %u: plan received, but the sim's state/command topics did not match within "
-                     "%.0f s (is kairos-sim running on domain %d with --agents > %u?)\n",
-                     o_.id, o_.plan_timeout_s, o_.domain, o_.id);
-        return node::kExitMiddleware;
-      }
-      std::this_thread::sleep_for(10ms);
-      keep_alive();
-    }
-  }
+  if (const int rc = wait_matched(); rc >= 0) return rc;
   publish_status(msg::AgentStatus::kFlying, "ready");
   const std::int64_t ready_ns = dds::monotonic_ns();
 
+  // The closed loop: this thread sleeps in the reader's wait and answers each
+  // state as it wakes (one wake-up per step, no hand-off to another thread).
   int rc = node::kExitOk;
   std::int64_t last_status_ns = ready_ns;
   for (;;) {
-    std::unique_lock<std::mutex> l(mu_);
-    cv_.wait_for(l, 50ms, [this] { return done_; });
+    drain_states();
     if (done_) break;
-    const bool first = first_state_;
-    const std::int64_t last = last_state_ns_;
-    l.unlock();
     keep_alive();
     if (stop_.load()) {
       rc = node::kExitInterrupted;
       break;
     }
     const std::int64_t now = dds::monotonic_ns();
-    if (!first && static_cast<double>(now - ready_ns) * 1e-9 > o_.plan_timeout_s) {
+    if (!first_state_ && static_cast<double>(now - ready_ns) * 1e-9 > o_.plan_timeout_s) {
       std::fprintf(stderr, "kairos-agent: vehicle %u: plan received but no state from kairos-sim within %.0f s\n", o_.id,
                    o_.plan_timeout_s);
       rc = node::kExitMiddleware;
       break;
     }
-    if (first && static_cast<double>(now - last) * 1e-9 > o_.idle_timeout_s) {
+    if (first_state_ && static_cast<double>(now - last_state_ns_) * 1e-9 > o_.idle_timeout_s) {
       std::fprintf(stderr, "kairos-agent: vehicle %u: no state from kairos-sim for %.0f s (sim gone); stopping\n", o_.id,
                    o_.idle_timeout_s);
       rc = node::kExitMiddleware;
@@ -261,11 +221,8 @@ int AgentNode::run() {
       last_status_ns = now;
       publish_status(msg::AgentStatus::kFlying, hung_ ? "hung (fault injection)" : "flying");
     }
+    state_r_.wait_for_data(kPollPeriod);
   }
-  state_r_.on_data({});
-  worker_stop_ = true;
-  cv_.notify_all();
-  if (worker_.joinable()) worker_.join();
   if (rc == node::kExitOk) {
     publish_status(msg::AgentStatus::kDone, "done");
     cmd_w_.wait_for_acks(1s);  // the last command must reach the sim before we leave

@@ -5,13 +5,10 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 
 #include "kairos/agent/pilot.hpp"
 #include "kairos/control/controller.hpp"
@@ -27,8 +24,6 @@ struct Fault {
 /// Parses none | nan-at-step:K | hang-at-step:K | exit-at-step:K | kill-at-step:K.
 std::optional<Fault> parse_fault(const std::string& text);
 
-enum class Dispatch { kListener, kThread };
-
 struct AgentOptions {
   std::uint32_t id = 0;
   control::ControllerParams controller;  ///< the scenario's controller section
@@ -39,13 +34,14 @@ struct AgentOptions {
   double plan_timeout_s = 60.0;
   double idle_timeout_s = 10.0;
   Fault fault;
-  Dispatch dispatch = Dispatch::kListener;
 };
 
+// Single-threaded: the main thread waits on the state reader, runs the
+// controller and writes the command; no middleware callback runs kairos code
+// (dds.hpp: callbacks must be short), so nothing here is shared between threads.
 class AgentNode {
  public:
   AgentNode(AgentOptions o, const std::atomic<bool>& stop);
-  ~AgentNode();
   AgentNode(const AgentNode&) = delete;
   AgentNode& operator=(const AgentNode&) = delete;
 
@@ -55,36 +51,29 @@ class AgentNode {
  private:
   void publish_status(std::uint8_t phase, const std::string& note);
   void keep_alive();  // asserts the Status writer's liveliness every dds::kStatusAssertPeriod
-  void drain_states();                                   // takes every state sample, handles the newest
-  void handle(const dds::msg::VehicleState& s);          // one state -> one command
-  int wait_plan();                                       // -1 on success, else exit code
+  void drain_states();                           // takes every state sample, handles the newest
+  void handle(const dds::msg::VehicleState& s);  // one state -> one command
+  int wait_plan();                               // -1 on success, else exit code
+  int wait_matched();                            // -1 once the sim's endpoints match, else exit code
 
   AgentOptions o_;
   const std::atomic<bool>& stop_;
   std::uint64_t steps_ = 0;
   std::unique_ptr<dds::Participant> p_;
   dds::Writer<dds::msg::AgentStatus> status_w_;
-  std::int64_t last_assert_ns_ = 0;  // main thread only
+  std::int64_t last_assert_ns_ = 0;
   dds::Reader<dds::msg::Plan> plan_r_;
   dds::Reader<dds::msg::VehicleState> state_r_;
   dds::Writer<dds::msg::Command> cmd_w_;
   std::unique_ptr<agent::Pilot> pilot_;
 
-  std::mutex handle_mu_;  // serialises handle() (listener and thread paths)
   bool has_last_ = false;
-  std::uint64_t last_step_ = 0;
+  std::uint64_t last_step_ = 0;  // the newest step answered
   dds::msg::Command last_cmd_{};
   bool hung_ = false;
-
-  std::mutex mu_;  // guards the fields below (main thread <-> handler)
-  std::condition_variable cv_;
-  bool done_ = false;
-  bool data_pending_ = false;
+  bool done_ = false;  // the last step is answered
   bool first_state_ = false;
   std::int64_t last_state_ns_ = 0;
-  std::uint64_t handled_ = 0;
-  std::thread worker_;
-  std::atomic<bool> worker_stop_{false};
 };
 
 }  // namespace kairos::agent_node

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   node::mark_process_start();
   CLI::App app{"kairos-agent: one quadrotor's model-free controller (quaternion SMC + TBG) over DDS", "kairos-agent"};
   unsigned id = 0;
-  std::string scenario_path, fault_text = "none", dispatch = "listener";
+  std::string scenario_path, fault_text = "none";
   node::DdsFlags dds_flags;
   agent_node::AgentOptions o;
   app.add_option("--id", id, "vehicle id (0-based)")->required();
@@ -32,9 +32,6 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--fault", fault_text,
                  "TEST HOOK (fault injection): none|nan-at-step:K|hang-at-step:K|exit-at-step:K|kill-at-step:K (default none)");
-  app.add_option("--dispatch", dispatch,
-                 "where the controller runs: listener (middleware thread, lowest latency, default) | thread")
-      ->check(CLI::IsMember({"listener", "thread"}));
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;
   const auto fault = agent_node::parse_fault(fault_text);
   if (!fault) {
@@ -44,7 +41,6 @@ int main(int argc, char** argv) {
   }
   o.fault = *fault;
   o.id = id;
-  o.dispatch = dispatch == "thread" ? agent_node::Dispatch::kThread : agent_node::Dispatch::kListener;
   const auto& stop = node::install_stop_handlers();
   try {
     const scenario::Scenario s = scenario::load(scenario_path);
