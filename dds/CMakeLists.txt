@@ -58,7 +58,7 @@ endif()
 # --- Fast DDS backend (owned by dds/fastdds: fastddsgen generation goes in
 # dds/fastdds/CMakeLists.txt, into its own binary dir, from ${KAIROS_IDL_FILE};
 # it must define the static library target kairos_dds_fastdds) ---
-if(KAIROS_WITH_FASTDDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fastdds/CMakeLists.txt)
+if(KAIROS_WITH_FASTDDS)
   add_subdirectory(fastdds)
 endif()
 
