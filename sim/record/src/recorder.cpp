@@ -11,7 +11,19 @@ namespace kairos::record {
 
 namespace {
 constexpr double kRadToDeg = 57.295779513082320876798154814105;
-constexpr double kTwoPi = 6.283185307179586476925286766559;
+// full_flips: a flip is one rotation of the thrust axis b3 through inverted
+// flight. b3 must leave the upright cone (b3 . e_z >= cos 60 deg), reach the
+// inverted cone (b3 . e_z <= -cos 60 deg), and re-enter the upright cone from
+// the side opposite to the one it left by (the horizontal parts of b3 at the
+// first step out and the last step before re-entry point into opposite half
+// planes). The flip counts when b3 is upright again. The 120 deg gap between
+// the cones is the hysteresis: sensor-level wobble, hover, a circle (b3 coning
+// a few degrees about e_z, however long) or a steep bank below 120 deg never
+// counts; nor does pitching over past inverted and back the same way. An
+// excursion already under way at step 0, or still under way at the end, is
+// not a flip.
+constexpr double kUprightCos = 0.5;     // cos 60 deg
+constexpr double kInvertedCos = -0.5;   // cos 120 deg
 constexpr double kDivergedErrorM = 50.0;      // a vehicle this far off its reference is lost
 constexpr double kDivergedRateRadps = 200.0;  // or spinning this fast
 
@@ -110,7 +122,6 @@ void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& tr
     if (k == 0) {
       m.initial_error_m = (x.p_w - vp.contact_w).norm();
       a.start_z = x.p_w.z();
-      a.last_b3 = b3;
     }
     const double t_b = vp.phases.empty() ? 0.0 : vp.phases.front().t_tbg_end_s;
     if (k == static_cast<std::uint64_t>(std::llround(t_b / options_.dt_s))) {
@@ -126,14 +137,27 @@ void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& tr
     m.thrust_min_n = std::min(m.thrust_min_n, commands[i].thrust_n);
     m.thrust_max_n = std::max(m.thrust_max_n, commands[i].thrust_n);
     a.min_b3_z = std::min(a.min_b3_z, b3.z());  // the largest tilt, as its cosine
-    // Rotation of the thrust axis since the last step, accumulated as a
-    // vector: a loop in a vertical plane adds 2 pi about that plane's normal
-    // per turn, while hover wobble cancels out.
-    const Eigen::Vector3d c = a.last_b3.cross(b3);
-    const double sn = c.norm();
-    if (sn > 0.0) a.turned += (std::atan2(sn, a.last_b3.dot(b3)) / sn) * c;
-    a.last_b3 = b3;
-    m.full_flips = static_cast<int>(std::floor(a.turned.norm() / kTwoPi + 1e-9));
+    const Eigen::Vector2d h(b3.x(), b3.y());
+    if (k == 0) {
+      a.upright = b3.z() >= kUprightCos;
+      a.exit_seen = false;  // an excursion under way at step 0 is not a flip
+      a.reached_inverted = b3.z() <= kInvertedCos;
+      a.last_h = h;
+    } else if (a.upright) {
+      if (b3.z() < kUprightCos) {  // leaves the upright cone
+        a.upright = false;
+        a.exit_seen = true;
+        a.reached_inverted = b3.z() <= kInvertedCos;
+        a.exit_h = h;
+        a.last_h = h;
+      }
+    } else if (b3.z() >= kUprightCos) {  // back in the upright cone
+      if (a.exit_seen && a.reached_inverted && a.exit_h.dot(a.last_h) < 0.0) ++m.full_flips;
+      a.upright = true;
+    } else {
+      a.reached_inverted = a.reached_inverted || b3.z() <= kInvertedCos;
+      a.last_h = h;
+    }
     if (!m.diverged && (!x.p_w.allFinite() || !x.omega_b.allFinite() || err > kDivergedErrorM ||
                         x.omega_b.norm() > kDivergedRateRadps))
       m.diverged = true;

@@ -34,7 +34,7 @@ struct VehicleMetrics {
   double max_error_after_tb_m = 0.0;
   double thrust_min_n = kUnlimited, thrust_max_n = -kUnlimited;
   double max_tilt_deg = 0.0;
-  int full_flips = 0;                    ///< full turns of the thrust axis
+  int full_flips = 0;                    ///< full turns of the thrust axis through inverted flight
   double takeoff_drop_m = 0.0;           ///< deepest fall below the start height in the first second
   bool diverged = false;
   // Filled by the distributed sim (zero in process):
@@ -81,8 +81,12 @@ class Recorder {
   struct Acc {
     double sum_sq_after = 0.0;
     std::uint64_t n_after = 0;
-    Eigen::Vector3d last_b3 = Eigen::Vector3d::UnitZ();
-    Eigen::Vector3d turned = Eigen::Vector3d::Zero();  // accumulated rotation of b3 [rad]
+    // Flip detector (see full_flips in recorder.cpp).
+    bool upright = true;         // b3 inside the upright cone
+    bool exit_seen = false;      // the current excursion began inside this run
+    bool reached_inverted = false;
+    Eigen::Vector2d exit_h = Eigen::Vector2d::Zero();  // horizontal part of b3 on leaving the cone
+    Eigen::Vector2d last_h = Eigen::Vector2d::Zero();  // ... at the last step outside it
     double start_z = 0.0;
     double min_b3_z = 1.0;
   };

@@ -1,0 +1,224 @@
+// metrics.json as written by write_metrics_json: every field, under its
+// contract name, with its value (each input distinct, so a field written from
+// the wrong source fails), the derived figures (realtime_factor,
+// arrival_ratio), null for unmeasured figures, and the atomic write.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "kairos/record/metrics_json.hpp"
+
+using namespace kairos;
+
+namespace {
+std::string temp_path(const std::string& name) { return ::testing::TempDir() + "/kairos_metrics_" + name + ".json"; }
+
+nlohmann::json write_and_read(const record::RunInfo& info, const record::RunMetrics& m, const std::string& name) {
+  const std::string path = temp_path(name);
+  record::write_metrics_json(path, info, m);
+  std::ifstream f(path);
+  nlohmann::json j = nlohmann::json::parse(f);
+  std::remove(path.c_str());
+  return j;
+}
+
+record::RunInfo info_sample() {
+  record::RunInfo i;
+  i.scenario = "catch";
+  i.seed = 77;
+  i.agents = 2;
+  i.mode = "lockstep";
+  i.dds = "cyclone";
+  i.wall_s = 4.0;
+  i.safety_distance_m = 0.3;
+  i.ring_radius_m = 0.25;
+  i.planned_min_separation_m = 0.41;
+  i.t_b_s = 5.0;
+  i.success = false;
+  i.failure = "vehicle 1: diverged";
+  i.exit_reason = "completed";
+  return i;
+}
+
+record::VehicleMetrics vehicle_sample(std::uint32_t id) {
+  record::VehicleMetrics v;
+  const double o = 0.001 * id;  // every vehicle's figures differ
+  v.id = id;
+  v.initial_error_m = 2.5 + o;
+  v.arrival_error_m = 0.005 + o;
+  v.arrival_attitude_error_deg = 1.25 + o;
+  v.rms_error_after_tb_m = 0.0004 + o;
+  v.max_error_after_tb_m = 0.0021 + o;
+  v.thrust_min_n = 0.125 + o;
+  v.thrust_max_n = 9.5 + o;
+  v.max_tilt_deg = 12.5 + o;
+  v.full_flips = 4 + static_cast<int>(id);
+  v.takeoff_drop_m = 0.031 + o;
+  v.diverged = id == 1;
+  v.late_commands = 11 + id;
+  v.missing_commands = 22 + id;
+  v.rejected_commands = 33 + id;
+  v.lost = id == 1;
+  v.lost_reason = id == 1 ? "agent process exited" : "";
+  v.lost_at_s = id == 1 ? 6.5 : -1.0;
+  return v;
+}
+
+record::RunMetrics metrics_sample() {
+  record::RunMetrics m;
+  m.vehicles = {vehicle_sample(0), vehicle_sample(1)};
+  m.min_separation_m = 0.42;
+  m.min_separation_t_s = 5.125;
+  m.sim_s = 12.0;
+  m.steps = 12001;
+  return m;
+}
+
+// The contract: every key written, run level and per vehicle. A new field
+// goes here with its test below; a renamed or dropped one fails.
+const std::set<std::string> kRunKeys = {
+    "scenario", "seed", "agents", "mode", "dds", "sim_s", "steps", "wall_s", "realtime_factor", "t_b_s",
+    "min_separation_m", "min_separation_t_s", "safety_distance_m", "ring_radius_m", "planned_min_separation_m",
+    "success", "failure", "exit_reason", "vehicles"};
+const std::set<std::string> kVehicleKeys = {
+    "id", "initial_error_m", "arrival_error_m", "arrival_ratio", "arrival_attitude_error_deg",
+    "rms_error_after_tb_m", "max_error_after_tb_m", "thrust_min_n", "thrust_max_n", "max_tilt_deg", "full_flips",
+    "takeoff_drop_m", "diverged", "late_commands", "missing_commands", "rejected_commands", "lost", "lost_reason",
+    "lost_at_s"};
+
+std::set<std::string> keys(const nlohmann::json& o) {
+  std::set<std::string> k;
+  for (auto it = o.begin(); it != o.end(); ++it) k.insert(it.key());
+  return k;
+}
+}  // namespace
+
+TEST(MetricsJson, WritesExactlyTheContractsKeys) {
+  const auto j = write_and_read(info_sample(), metrics_sample(), "keys");
+  EXPECT_EQ(keys(j), kRunKeys);
+  ASSERT_EQ(j["vehicles"].size(), 2u);
+  for (const auto& v : j["vehicles"]) EXPECT_EQ(keys(v), kVehicleKeys);
+}
+
+TEST(MetricsJson, RunFieldsCarryTheirSourceValues) {
+  const auto j = write_and_read(info_sample(), metrics_sample(), "run");
+  EXPECT_EQ(j["scenario"], "catch");
+  EXPECT_EQ(j["seed"], 77);
+  EXPECT_EQ(j["agents"], 2);
+  EXPECT_EQ(j["mode"], "lockstep");
+  EXPECT_EQ(j["dds"], "cyclone");
+  EXPECT_EQ(j["sim_s"].get<double>(), 12.0);
+  EXPECT_EQ(j["steps"], 12001);
+  EXPECT_EQ(j["wall_s"].get<double>(), 4.0);
+  EXPECT_EQ(j["realtime_factor"].get<double>(), 3.0);  // sim_s / wall_s
+  EXPECT_EQ(j["t_b_s"].get<double>(), 5.0);
+  EXPECT_EQ(j["min_separation_m"].get<double>(), 0.42);
+  EXPECT_EQ(j["min_separation_t_s"].get<double>(), 5.125);
+  EXPECT_EQ(j["safety_distance_m"].get<double>(), 0.3);
+  EXPECT_EQ(j["ring_radius_m"].get<double>(), 0.25);
+  EXPECT_EQ(j["planned_min_separation_m"].get<double>(), 0.41);
+  EXPECT_EQ(j["success"], false);
+  EXPECT_EQ(j["failure"], "vehicle 1: diverged");
+  EXPECT_EQ(j["exit_reason"], "completed");
+
+  record::RunInfo ok = info_sample();
+  ok.success = true;
+  ok.failure.clear();
+  ok.exit_reason = "interrupted";
+  const auto k = write_and_read(ok, metrics_sample(), "run-ok");
+  EXPECT_EQ(k["success"], true);
+  EXPECT_EQ(k["failure"], "");
+  EXPECT_EQ(k["exit_reason"], "interrupted");
+}
+
+TEST(MetricsJson, VehicleFieldsCarryTheirSourceValuesInOrder) {
+  const auto j = write_and_read(info_sample(), metrics_sample(), "vehicles");
+  ASSERT_EQ(j["vehicles"].size(), 2u);
+  for (std::uint32_t id = 0; id < 2; ++id) {
+    const auto& v = j["vehicles"][id];
+    const record::VehicleMetrics e = vehicle_sample(id);
+    EXPECT_EQ(v["id"], id);
+    EXPECT_EQ(v["initial_error_m"].get<double>(), e.initial_error_m);
+    EXPECT_EQ(v["arrival_error_m"].get<double>(), e.arrival_error_m);
+    EXPECT_EQ(v["arrival_ratio"].get<double>(), e.arrival_error_m / e.initial_error_m);
+    EXPECT_EQ(v["arrival_attitude_error_deg"].get<double>(), e.arrival_attitude_error_deg);
+    EXPECT_EQ(v["rms_error_after_tb_m"].get<double>(), e.rms_error_after_tb_m);
+    EXPECT_EQ(v["max_error_after_tb_m"].get<double>(), e.max_error_after_tb_m);
+    EXPECT_EQ(v["thrust_min_n"].get<double>(), e.thrust_min_n);
+    EXPECT_EQ(v["thrust_max_n"].get<double>(), e.thrust_max_n);
+    EXPECT_EQ(v["max_tilt_deg"].get<double>(), e.max_tilt_deg);
+    EXPECT_EQ(v["full_flips"], e.full_flips);
+    EXPECT_EQ(v["takeoff_drop_m"].get<double>(), e.takeoff_drop_m);
+    EXPECT_EQ(v["diverged"], e.diverged);
+    EXPECT_EQ(v["late_commands"], e.late_commands);
+    EXPECT_EQ(v["missing_commands"], e.missing_commands);
+    EXPECT_EQ(v["rejected_commands"], e.rejected_commands);
+    EXPECT_EQ(v["lost"], e.lost);
+    EXPECT_EQ(v["lost_reason"], e.lost_reason);
+  }
+  EXPECT_TRUE(j["vehicles"][0]["lost_at_s"].is_null());  // not lost: no time
+  EXPECT_EQ(j["vehicles"][1]["lost_at_s"].get<double>(), 6.5);
+}
+
+TEST(MetricsJson, UnmeasuredFiguresAreNullAndDerivedOnesGuardTheirDivisor) {
+  // What a run that ended at once leaves: no t_b reached, no step recorded,
+  // one vehicle (no separation), no wall time, e0 = 0.
+  record::RunInfo info = info_sample();
+  info.wall_s = 0.0;
+  info.planned_min_separation_m = record::kUnlimited;
+  record::RunMetrics m;
+  m.vehicles.resize(1);
+  const auto j = write_and_read(info, m, "null");
+  EXPECT_TRUE(j["min_separation_m"].is_null());
+  EXPECT_TRUE(j["planned_min_separation_m"].is_null());
+  EXPECT_EQ(j["realtime_factor"].get<double>(), 0.0);
+  const auto& v = j["vehicles"][0];
+  EXPECT_TRUE(v["arrival_error_m"].is_null());
+  EXPECT_TRUE(v["arrival_ratio"].is_null());  // e0 = 0
+  EXPECT_TRUE(v["arrival_attitude_error_deg"].is_null());
+  EXPECT_TRUE(v["thrust_min_n"].is_null());
+  EXPECT_TRUE(v["thrust_max_n"].is_null());
+  EXPECT_EQ(v["initial_error_m"].get<double>(), 0.0);
+  EXPECT_EQ(v["full_flips"], 0);
+  EXPECT_EQ(v["diverged"], false);
+
+  // e0 > 0 but t_b never reached: the ratio is unmeasured too, not infinite.
+  m.vehicles[0].initial_error_m = 2.0;
+  const auto k = write_and_read(info, m, "null-ratio");
+  EXPECT_TRUE(k["vehicles"][0]["arrival_ratio"].is_null());
+  // An empty run (interrupted before the start) has an empty vehicle list.
+  const auto e = write_and_read(info, record::RunMetrics{}, "empty");
+  EXPECT_TRUE(e["vehicles"].is_array());
+  EXPECT_TRUE(e["vehicles"].empty());
+}
+
+TEST(MetricsJson, ReplacesAnOldFileAtomicallyAndNamesAnUnwritablePath) {
+  const std::string path = temp_path("atomic");
+  {
+    std::ofstream f(path);
+    f << "old content that is not JSON";
+  }
+  record::write_metrics_json(path, info_sample(), metrics_sample());
+  {
+    std::ifstream f(path);
+    const nlohmann::json j = nlohmann::json::parse(f);
+    EXPECT_EQ(j["seed"], 77);
+  }
+  std::FILE* tmp = std::fopen((path + ".tmp").c_str(), "r");
+  EXPECT_EQ(tmp, nullptr) << "the temporary file is left behind";
+  if (tmp) std::fclose(tmp);
+  std::remove(path.c_str());
+
+  const std::string bad = ::testing::TempDir() + "/kairos_no_such_dir/metrics.json";
+  try {
+    record::write_metrics_json(bad, info_sample(), metrics_sample());
+    ADD_FAILURE() << "no error for an unwritable path";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+  }
+}
