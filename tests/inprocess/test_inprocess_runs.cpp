@@ -134,3 +134,28 @@ TEST(InProcess, UnmetCriterionExitsWith1AndKeepsTheData) {
   EXPECT_NE(m["failure"].get<std::string>().find("arrival error"), std::string::npos);
   EXPECT_GT(read_file(dir + "/run/trajectory.csv").size(), 1000000u);
 }
+
+// catch.yaml flown for 3000 s (the circle for 2992 s, logged at 1 Hz): the
+// thrust axis cones 3 deg about e_z and never turns over, so no flips (the
+// rotation-vector sum full_flips once was gave 1 here, 12 in 30 000 s).
+TEST(InProcess, ALongCatchAndCircleHasNoFlips) {
+  const std::string dir = fresh_dir("long-circle");
+  std::string text = read_file(kScenarios + "/catch.yaml");
+  for (const auto& [key, value] : {std::pair<std::string, std::string>{"duration_s: 12.0", "duration_s: 3000.0"},
+                                   {"log_hz: 1000", "log_hz: 1"}}) {
+    ASSERT_NE(text.find(key), std::string::npos) << key;
+    text.replace(text.find(key), key.size(), value);
+  }
+  {
+    std::ofstream f(dir + "/long.yaml");
+    f << text;
+  }
+  const RunResult r = run("long-circle-run", dir + "/long.yaml");
+  ASSERT_EQ(r.proc.exit_code, 0) << r.proc.output;
+  EXPECT_EQ(r.metrics["sim_s"].get<double>(), 3000.0);
+  for (const auto& v : r.metrics["vehicles"]) {
+    EXPECT_EQ(v["full_flips"].get<int>(), 0) << v.dump();
+    EXPECT_LT(v["max_tilt_deg"].get<double>(), 60.0) << v.dump();  // never left the upright cone
+    EXPECT_LE(v["max_error_after_tb_m"].get<double>(), 0.005) << v.dump();
+  }
+}
