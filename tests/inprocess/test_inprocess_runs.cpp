@@ -136,8 +136,8 @@ TEST(InProcess, UnmetCriterionExitsWith1AndKeepsTheData) {
 }
 
 // catch.yaml flown for 3000 s (the circle for 2992 s, logged at 1 Hz): the
-// thrust axis cones 3 deg about e_z and never turns over, so no flips (the
-// rotation-vector sum full_flips once was gave 1 here, 12 in 30 000 s).
+// thrust axis cones 3 deg about e_z and never turns over, so no flips (a
+// step-by-step sum of b3's rotation vector would count 1 turn here).
 TEST(InProcess, ALongCatchAndCircleHasNoFlips) {
   const std::string dir = fresh_dir("long-circle");
   std::string text = read_file(kScenarios + "/catch.yaml");

@@ -95,17 +95,17 @@ plan::VehiclePlan orbit_plan(std::uint32_t id, const plan::OrbitSpec& orbit) {
 }
 }  // namespace
 
-// The issue's case: catch.yaml's circle (radius 0.5 m, 1 rad/s) flown for
-// 30 000 s. The thrust axis cones 2.9 deg about e_z; the old counter summed
-// the rotation vector of b3 step by step, whose e_z part grows by
-// rate * sin^2(tilt) = 2.6e-3 rad/s here: 12 "flips" in 30 000 s, the figure
-// the issue reports. The thrust axis never leaves the upright cone: 0.
+// catch.yaml's circle (radius 0.5 m, 1 rad/s) flown for 30 000 s. The thrust
+// axis cones 2.9 deg about e_z and never leaves the upright cone: 0 flips. A
+// counter that sums the rotation vector of b3 step by step fails here: the
+// sum's e_z part grows by rate * sin^2(tilt) = 2.6e-3 rad/s, 12 "turns" in
+// 30 000 s.
 TEST(Recorder, ALongCircleHasNoFlips) {
   plan::OrbitSpec circle;
   circle.center_w = {1, 1, 1};
   circle.radius_m = 0.5;
   circle.rate_radps = 1.0;
-  plan::OrbitSpec fast = circle;  // 2 m at 2 rad/s: 39 deg of tilt, 381 "flips" in 3000 s by the old sum
+  plan::OrbitSpec fast = circle;  // 2 m at 2 rad/s, 39 deg of tilt: 381 "turns" of that sum in 3000 s
   fast.radius_m = 2.0;
   fast.rate_radps = 2.0;
   const auto m = fly_perfectly({orbit_plan(0, circle)}, 0.05, 30000.0);
@@ -117,7 +117,7 @@ TEST(Recorder, ALongCircleHasNoFlips) {
 }
 
 // A long hover whose attitude wobbles: a slow 3 deg coning plus a seeded
-// random walk bounded to +-10 deg (25 "flips" in 20 000 s by the old sum),
+// random walk bounded to +-10 deg (25 "turns" of that sum in 20 000 s),
 // and short banks past 60 deg that stay far from inverted.
 TEST(Recorder, ALongWobblingHoverHasNoFlips) {
   record::RecorderOptions o;
