@@ -199,6 +199,19 @@ TEST(Recorder, PitchingOverPastInvertedAndBackTheSameWayIsNotAFlip) {
             0);
 }
 
+TEST(Recorder, ASteepBankedTurnIsNotAFlip) {
+  // b3 tilts to 80 deg (out of the upright cone, never near inverted), swings
+  // 2.5 times round e_z there and comes back upright from the side opposite
+  // to the one it left by: no flip, it was never inverted.
+  constexpr double kDeg = kPi / 180;
+  EXPECT_EQ(flips_of([](int k) {
+              const double tilt = 80 * kDeg * std::sin(kPi * k / 6000.0);
+              const double azimuth = k < 1000 ? 0.0 : k < 5000 ? 2 * kPi * 2.5 * (k - 1000) / 4000.0 : 2 * kPi * 2.5;
+              return tilted(tilt, Eigen::Vector3d(std::cos(azimuth), std::sin(azimuth), 0.0));
+            }, 6000),
+            0);
+}
+
 TEST(Recorder, JitterAtEitherConeBoundaryCountsOnce) {
   // Over to 110 deg, 500 steps of +-15 deg jitter there (across the 120 deg
   // boundary of the inverted cone every step), on over the top to 300 deg,
