@@ -41,7 +41,7 @@ record::RunInfo info_sample() {
   i.t_b_s = 5.0;
   i.success = false;
   i.failure = "vehicle 1: diverged";
-  i.exit_reason = "completed";
+  i.exit_reason = record::ExitReason::kCompleted;
   return i;
 }
 
@@ -129,7 +129,7 @@ TEST(MetricsJson, RunFieldsCarryTheirSourceValues) {
   record::RunInfo ok = info_sample();
   ok.success = true;
   ok.failure.clear();
-  ok.exit_reason = "interrupted";
+  ok.exit_reason = record::ExitReason::kInterrupted;
   const auto k = write_and_read(ok, metrics_sample(), "run-ok");
   EXPECT_EQ(k["success"], true);
   EXPECT_EQ(k["failure"], "");
@@ -221,4 +221,57 @@ TEST(MetricsJson, ReplacesAnOldFileAtomicallyAndNamesAnUnwritablePath) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
   }
+}
+
+// The distributed sim's transport figures: absent in process, the lockstep
+// set for a lockstep run, and the real-time set (run and per vehicle) only
+// for a real-time run; each from its own source value.
+TEST(MetricsJson, TransportFiguresAppearOnlyForTheirModeWithTheirValues) {
+  const std::set<std::string> lockstep_keys = {"time_to_start_s", "command_rtt_p50_us", "command_rtt_p99_us",
+                                               "command_rtt_max_us"};
+  const std::set<std::string> realtime_keys = {"rate", "realtime_overruns", "realtime_slip_s",
+                                               "command_age_p50_steps", "command_age_p99_steps",
+                                               "command_age_max_steps", "command_age_histogram"};
+  const std::set<std::string> vehicle_age_keys = {"command_age_p50_steps", "command_age_p99_steps",
+                                                  "command_age_max_steps"};
+  record::RunMetrics m = metrics_sample();
+  record::TransportMetrics t;
+  t.time_to_start_s = 1.5;
+  t.command_rtt_p50_us = 41.0;
+  t.command_rtt_p99_us = 97.0;
+  t.command_rtt_max_us = 812.0;
+  m.transport = t;
+  const auto lock = write_and_read(info_sample(), m, "transport-lockstep");
+  std::set<std::string> want = kRunKeys;
+  want.insert(lockstep_keys.begin(), lockstep_keys.end());
+  EXPECT_EQ(keys(lock), want);
+  for (const auto& v : lock["vehicles"]) EXPECT_EQ(keys(v), kVehicleKeys);
+  EXPECT_EQ(lock["time_to_start_s"].get<double>(), 1.5);
+  EXPECT_EQ(lock["command_rtt_p50_us"].get<double>(), 41.0);
+  EXPECT_EQ(lock["command_rtt_p99_us"].get<double>(), 97.0);
+  EXPECT_EQ(lock["command_rtt_max_us"].get<double>(), 812.0);
+
+  record::TransportMetrics::Realtime r;
+  r.rate = 0.5;
+  r.overruns = 7;
+  r.slip_s = 0.25;
+  r.age = {1.0, 3.0, 9.0};
+  r.vehicle_age = {{0.0, 2.0, 4.0}, {1.0, 5.0, 8.0}};
+  r.age_histogram = {{0, 900}, {1, 80}, {63, 2}};
+  m.transport->realtime = r;
+  const auto rt = write_and_read(info_sample(), m, "transport-realtime");
+  want.insert(realtime_keys.begin(), realtime_keys.end());
+  EXPECT_EQ(keys(rt), want);
+  std::set<std::string> vwant = kVehicleKeys;
+  vwant.insert(vehicle_age_keys.begin(), vehicle_age_keys.end());
+  for (const auto& v : rt["vehicles"]) EXPECT_EQ(keys(v), vwant);
+  EXPECT_EQ(rt["rate"].get<double>(), 0.5);
+  EXPECT_EQ(rt["realtime_overruns"], 7);
+  EXPECT_EQ(rt["realtime_slip_s"].get<double>(), 0.25);
+  EXPECT_EQ(rt["command_age_p50_steps"].get<double>(), 1.0);
+  EXPECT_EQ(rt["command_age_p99_steps"].get<double>(), 3.0);
+  EXPECT_EQ(rt["command_age_max_steps"].get<double>(), 9.0);
+  EXPECT_EQ(rt["vehicles"][0]["command_age_p99_steps"].get<double>(), 2.0);
+  EXPECT_EQ(rt["vehicles"][1]["command_age_max_steps"].get<double>(), 8.0);
+  EXPECT_EQ(rt["command_age_histogram"], (nlohmann::json{{"0", 900}, {"1", 80}, {"63", 2}}));
 }
