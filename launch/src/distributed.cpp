@@ -7,7 +7,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <sstream>
 #include <thread>
 
 #include "exit_codes.hpp"
@@ -35,40 +34,6 @@ int fresh_domain() {
 }
 
 }  // namespace
-
-std::string parse_only(const std::string& spec, std::size_t n, DistributedOptions& d) {
-  d.only_set = true;
-  d.only_sim = d.only_planner = false;
-  d.only_agents.clear();
-  std::stringstream ss(spec);
-  std::string part;
-  while (std::getline(ss, part, ',')) {
-    if (part == "sim") {
-      d.only_sim = true;
-    } else if (part == "planner") {
-      d.only_planner = true;
-    } else if (part == "agents") {
-      for (std::size_t i = 0; i < n; ++i) d.only_agents.insert(i);
-    } else if (part.rfind("agents=", 0) == 0) {
-      const std::string r = part.substr(7);
-      std::size_t lo = 0, hi = 0;
-      char dash = 0;
-      std::stringstream rs(r);
-      if (!(rs >> lo)) return "--only: '" + part + "' is not agents=A or agents=A-B";
-      hi = lo;
-      if (rs >> dash) {
-        if (dash != '-' || !(rs >> hi)) return "--only: '" + part + "' is not agents=A or agents=A-B";
-      }
-      if (hi < lo || hi >= n)
-        return "--only: agents " + r + " out of range: the run has " + std::to_string(n) + " agents (ids 0-" +
-               std::to_string(n - 1) + ")";
-      for (std::size_t i = lo; i <= hi; ++i) d.only_agents.insert(i);
-    } else {
-      return "--only: unknown part '" + part + "' (use sim, planner, agents, agents=A-B)";
-    }
-  }
-  return "";
-}
 
 void print_summary(const std::string& dir) {
   std::ifstream f(dir + "/metrics.json");

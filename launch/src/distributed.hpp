@@ -27,8 +27,6 @@ struct DistributedOptions {
 
 /// Parses "--only sim,planner,agents=0-3,agents=5" into the options; returns
 /// an error message ("" when fine).
-std::string parse_only(const std::string& spec, std::size_t n_agents, DistributedOptions& d);
-
 int run_distributed(const scenario::Scenario& s, const RunOptions& o, const DistributedOptions& d,
                     const std::atomic<bool>& stop);
 

@@ -15,6 +15,16 @@ namespace kairos::scenario {
 using detail::Section;
 
 namespace {
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  return s;
+}
+}  // namespace
+
+ScenarioError::ScenarioError(const std::string& what) : std::runtime_error(one_line(what)) {}
+
+namespace {
 constexpr double kDegToRad = 0.017453292519943295769236907684886;
 
 std::string stem(const std::string& path) {

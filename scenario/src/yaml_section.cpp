@@ -173,6 +173,7 @@ std::vector<Section> Section::list(const std::string& key) {
 void Section::finish() const {
   if (absent(node_) || !node_.IsMap()) return;
   for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) fail(show(kv.first), "a key must be a plain name, not a list or mapping");
     const std::string k = kv.first.as<std::string>();
     if (used_.count(k)) continue;
     std::string best;

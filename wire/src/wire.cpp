@@ -162,6 +162,13 @@ core::VehicleState from_swarm_vehicle(const msg::SwarmVehicle& v) {
   return x;
 }
 
+std::size_t swarm_count(const msg::SwarmState& s) {
+  if (s.count > msg::SwarmState::kChunk)
+    throw WireError("swarm chunk " + std::to_string(s.chunk) + " claims " + std::to_string(s.count) +
+                    " vehicles; a chunk carries at most " + std::to_string(msg::SwarmState::kChunk));
+  return s.count;
+}
+
 std::size_t swarm_chunks(std::size_t n) {
   return std::max<std::size_t>(1, (n + msg::SwarmState::kChunk - 1) / msg::SwarmState::kChunk);
 }

@@ -27,9 +27,9 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "scenario file (only controller, dt and duration are read)")->required();
   node::add_dds_flags(app, dds_flags);
   app.add_option("--plan-timeout-s", o.plan_timeout_s, "give up when no plan arrives within this (default 60)")
-      ->check(CLI::PositiveNumber);
+      ->check(node::finite_positive());
   app.add_option("--idle-timeout-s", o.idle_timeout_s, "exit when no state arrives for this long (default 10)")
-      ->check(CLI::PositiveNumber);
+      ->check(node::finite_positive());
   app.add_option("--fault", fault_text,
                  "TEST HOOK (fault injection): none|nan-at-step:K|hang-at-step:K|exit-at-step:K|kill-at-step:K (default none)");
   app.add_option("--dispatch", dispatch,

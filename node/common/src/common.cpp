@@ -58,6 +58,17 @@ std::string self_dir() {
   return p.substr(0, p.find_last_of('/'));
 }
 
+CLI::Validator finite_positive() {
+  return CLI::Validator(
+      [](std::string& text) {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v)) return "Failed parsing number: " + text;
+        if (!(std::isfinite(v) && v > 0.0)) return "Number not finite and > 0: (" + text + ")";
+        return std::string();
+      },
+      "POSITIVE");
+}
+
 int parse_cli(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);

@@ -23,9 +23,9 @@ int main(int argc, char** argv) {
   node::add_dds_flags(app, dds_flags);
   app.add_option("--out", o.out_dir, "run directory (planner.json)")->required();
   app.add_option("--start-timeout-s", o.start_timeout_s, "give up when the sim's initial states do not arrive within this (default 60)")
-      ->check(CLI::PositiveNumber);
+      ->check(node::finite_positive());
   app.add_option("--idle-timeout-s", o.idle_timeout_s, "the sim is gone when no swarm state arrives for this long (default 10)")
-      ->check(CLI::PositiveNumber);
+      ->check(node::finite_positive());
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;
   const auto& stop = node::install_stop_handlers();
   try {

@@ -73,7 +73,7 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
         return node::kExitUsage;
       }
       if (sw->chunk >= chunks || have_chunk[sw->chunk]) continue;
-      for (std::uint32_t j = 0; j < sw->count; ++j) {
+      for (std::size_t j = 0, count = wire::swarm_count(*sw); j < count; ++j) {
         const msg::SwarmVehicle& v = sw->vehicles[j];
         if (v.id < n) initial[v.id] = wire::from_swarm_vehicle(v);
       }
@@ -117,7 +117,7 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
     while (auto sw = swarm_r.take_one()) {
       last_sample = std::chrono::steady_clock::now();
       last_step_seen = std::max(last_step_seen, sw->step);
-      for (std::uint32_t j = 0; j < sw->count; ++j) {
+      for (std::size_t j = 0, count = wire::swarm_count(*sw); j < count; ++j) {
         const msg::SwarmVehicle& v = sw->vehicles[j];
         if (v.id >= n) continue;
         Arrival& a = arr[v.id];

@@ -10,6 +10,9 @@ namespace kairos::plan {
 std::vector<std::size_t> solve_assignment(const Eigen::MatrixXd& cost) {
   const auto n = static_cast<std::size_t>(cost.rows());
   if (cost.rows() != cost.cols()) throw std::invalid_argument("assignment: cost matrix must be square");
+  // An infinite or NaN cost leaves no finite minimum and the augmenting search below would never end.
+  if (!cost.allFinite())
+    throw std::invalid_argument("assignment: a start-to-slot distance is not finite (coordinates or radii too large)");
   const double inf = std::numeric_limits<double>::infinity();
   // 1-based potentials formulation; p[j] = row assigned to column j.
   std::vector<double> u(n + 1, 0.0), v(n + 1, 0.0), minv(n + 1);

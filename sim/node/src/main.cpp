@@ -27,18 +27,18 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed_text, "random seed (default: the scenario's)");
   app.add_option("--mode", mode, "lockstep (deterministic, default) | realtime (wall clock, zero-order hold)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--rate", o.rate, "realtime: sim seconds per wall second (default 1)")->check(CLI::PositiveNumber);
+  app.add_option("--rate", o.rate, "realtime: sim seconds per wall second (default 1)")->check(node::finite_positive());
   node::add_dds_flags(app, dds_flags);
   app.add_option("--out", o.out_dir, "run directory (trajectory.csv, metrics.json)")->required();
   app.add_option("--start-timeout-s", o.start_timeout_s, "give up when plan and agents are not ready within this (default 60)")
-      ->check(CLI::PositiveNumber);
+      ->check(node::finite_positive());
   app.add_option("--step-timeout-ms", o.step_timeout_ms, "a vehicle silent this long is lost (agent hung; default 2000)")
       ->check(CLI::Range(1, 3600000));
   app.add_option("--latency-out", o.latency_out,
                  "lockstep: write every vehicle-step's round trip (state written -> answering command received) as CSV "
                  "step,vehicle,rtt_ns to this file at the end (kairos-bench latency)");
   app.add_option("--log-hz", o.log_hz, "trajectory.csv rows per simulated second (default: the scenario's, thinned for N > 16)")
-      ->check(CLI::PositiveNumber);
+      ->check(node::finite_positive());
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;
   const auto& stop = node::install_stop_handlers();
   try {

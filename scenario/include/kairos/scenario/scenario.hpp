@@ -19,7 +19,8 @@ namespace kairos::scenario {
 /// A bad scenario file or a bad request against it (exit code 3).
 class ScenarioError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// Control characters (quoted from the file) become spaces: one line.
+  explicit ScenarioError(const std::string& what);
 };
 
 /// One vehicle's initial condition as written in the file.

@@ -58,6 +58,10 @@ plan::Phase from_msg(const msg::Phase& m);
 msg::SwarmVehicle to_swarm_vehicle(std::uint32_t id, bool alive, const core::VehicleState& x);
 core::VehicleState from_swarm_vehicle(const msg::SwarmVehicle& v);
 
+/// Valid entries of a received chunk (vehicles[0 .. count-1]). Throws
+/// WireError when count is above kChunk: such a sample breaks the contract.
+std::size_t swarm_count(const msg::SwarmState& s);
+
 /// Number of SwarmState chunks for n vehicles (ceil(n / 32), at least 1).
 std::size_t swarm_chunks(std::size_t n);
 /// Chunk c of the swarm at `step` (vehicles c*32 .. min(n, c*32+32)-1);

@@ -36,6 +36,9 @@ bool make_dirs(const std::string& path);
 /// Directory of the running executable (/proc/self/exe), "." if unknown.
 std::string self_dir();
 
+/// CLI11 check for a finite number > 0 (CLI::PositiveNumber lets nan and inf through).
+CLI::Validator finite_positive();
+
 /// Parses argv with CLI11; returns -1 to go on, else the exit code to return
 /// (0 for --help, kExitUsage with a one-line message for a bad command line).
 int parse_cli(CLI::App& app, int argc, char** argv);

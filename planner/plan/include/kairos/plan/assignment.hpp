@@ -16,7 +16,8 @@ namespace kairos::plan {
 
 /// Hungarian algorithm (Kuhn-Munkres with potentials, O(n^3)) on a square
 /// cost matrix. Returns goal index per row. Deterministic: ties are broken by
-/// the lowest index.
+/// the lowest index. Throws std::invalid_argument for a non-square matrix or
+/// a non-finite cost.
 std::vector<std::size_t> solve_assignment(const Eigen::MatrixXd& cost);
 
 /// The assignment of starts to goals minimising the sum of squared distances.

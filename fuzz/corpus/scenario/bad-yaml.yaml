@@ -1,0 +1,3 @@
+sim: {dt_s: [1, 2
+  - :
+	"unterminated

@@ -1,0 +1,2 @@
+sim: {dt_s: .nan, duration_s: .inf}
+airframe: {mass_kg: -.inf}

@@ -1,0 +1,130 @@
+#include "cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <ostream>
+#include <sstream>
+
+#include "exit_codes.hpp"
+#include "kairos/node/common.hpp"
+
+namespace kairos::launch {
+
+std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  Cli c;
+  CLI::App app{"kairos: time-parametrized cooperative quadrotor flight (quaternion SMC + TBG) over DDS"};
+  app.require_subcommand(1);
+  CLI::App* run = app.add_subcommand("run", "run a scenario and write its run directory");
+  RunOptions& opt = c.opt;
+  DistributedOptions& dist = c.dist;
+  bool no_plot = false;
+  std::string seed_text;
+  run->add_option("scenario", c.scenario_path, "scenario file, e.g. scenarios/catch.yaml")->required();
+  run->add_option("--agents,-n", opt.agents, "number of vehicles (default: the scenario's)")->check(CLI::Range(1, 100000));
+  run->add_option("--seed", seed_text, "random seed for noise and spawned initial conditions (default: the scenario's)");
+  run->add_option("--out", opt.out_dir, "run directory (default: runs/<scenario name>)");
+  run->add_option("--log-hz", opt.log_hz, "trajectory.csv rows per simulated second (default: the scenario's; thinned for N > 16)")
+      ->check(node::finite_positive());
+  run->add_flag("--inprocess", c.inprocess, "plant, plan and controllers in this one process (no DDS)");
+  run->add_option("--mode", dist.mode, "lockstep (deterministic, default) or realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  run->add_option("--rate", dist.rate, "realtime: sim seconds per wall second (default 1)")->check(node::finite_positive());
+  run->add_option("--dds", dist.dds, "DDS vendor of every process: cyclone or fastdds (default: KAIROS_DDS, else cyclone)");
+  run->add_option("--dds-sim", dist.dds_sim, "vendor of kairos-sim (mixed runs)");
+  run->add_option("--dds-planner", dist.dds_planner, "vendor of kairos-planner (mixed runs)");
+  run->add_option("--dds-agents", dist.dds_agents, "vendor of every kairos-agent (mixed runs)");
+  run->add_option("--domain", c.domain_text, "DDS domain id 0-232 (default: a fresh one per run; required with --only)");
+  run->add_option("--only", c.only, "start only this host's share: sim,planner,agents=A-B (multi-machine runs)");
+  run->add_option("--fault", c.faults, "test hook: ID:SPEC passes --fault SPEC to agent ID (e.g. 1:hang-at-step:2000)");
+  run->add_option("--timeout-s", dist.timeout_s, "bound on the whole run [s] (default: derived from the scenario)");
+  run->add_flag("--no-plot", no_plot, "do not render plot.png");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e, out, err);
+    return rc == 0 ? 0 : kExitUsage;
+  }
+  if (!seed_text.empty()) {
+    try {
+      std::size_t used = 0;
+      opt.seed = std::stoull(seed_text, &used);
+      if (used != seed_text.size()) throw std::invalid_argument("trailing");
+      opt.has_seed = true;
+    } catch (const std::exception&) {
+      err << "kairos: --seed '" << seed_text << "' is not a whole number (use e.g. --seed 7)\n";
+      return kExitUsage;
+    }
+  }
+  opt.plot = !no_plot;
+  return c;
+}
+
+std::string apply_run_flags(Cli& c, std::size_t agents) {
+  DistributedOptions& dist = c.dist;
+  if (!c.domain_text.empty()) {
+    std::size_t used = 0;
+    int d = -1;
+    try {
+      d = std::stoi(c.domain_text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != c.domain_text.size() || d < 0 || d > 232)
+      return "--domain '" + c.domain_text + "' is not a DDS domain id (use 0-232)";
+    dist.domain = d;
+  }
+  if (!c.only.empty()) {
+    const std::string err = parse_only(c.only, agents, dist);
+    if (!err.empty()) return err;
+    if (dist.domain < 0) return "--only needs --domain N, the same on every host of the run";
+  }
+  for (const std::string& f : c.faults) {
+    const auto colon = f.find(':');
+    std::size_t id = 0;
+    try {
+      id = std::stoul(f.substr(0, colon));
+    } catch (const std::exception&) {
+      id = SIZE_MAX;
+    }
+    if (colon == std::string::npos || id >= agents)
+      return "--fault '" + f + "' must be ID:SPEC with ID < " + std::to_string(agents);
+    dist.faults[id] = f.substr(colon + 1);
+  }
+  return "";
+}
+
+std::string parse_only(const std::string& spec, std::size_t n, DistributedOptions& d) {
+  d.only_set = true;
+  d.only_sim = d.only_planner = false;
+  d.only_agents.clear();
+  std::stringstream ss(spec);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    if (part == "sim") {
+      d.only_sim = true;
+    } else if (part == "planner") {
+      d.only_planner = true;
+    } else if (part == "agents") {
+      for (std::size_t i = 0; i < n; ++i) d.only_agents.insert(i);
+    } else if (part.rfind("agents=", 0) == 0) {
+      const std::string r = part.substr(7);
+      std::size_t lo = 0, hi = 0;
+      char dash = 0;
+      std::stringstream rs(r);
+      if (!(rs >> lo)) return "--only: '" + part + "' is not agents=A or agents=A-B";
+      hi = lo;
+      if (rs >> dash) {
+        if (dash != '-' || !(rs >> hi)) return "--only: '" + part + "' is not agents=A or agents=A-B";
+      }
+      if (hi < lo || hi >= n)
+        return "--only: agents " + r + " out of range: the run has " + std::to_string(n) + " agents (ids 0-" +
+               std::to_string(n - 1) + ")";
+      for (std::size_t i = lo; i <= hi; ++i) d.only_agents.insert(i);
+    } else {
+      return "--only: unknown part '" + part + "' (use sim, planner, agents, agents=A-B)";
+    }
+  }
+  return "";
+}
+
+}  // namespace kairos::launch
