@@ -6,7 +6,7 @@
 #    targets plus the libraries they exercise are built with
 #    -fsanitize=fuzzer(-no-link),address,undefined. See README.md.
 option(KAIROS_FUZZ "Build the fuzz targets with libFuzzer, ASan and UBSan (clang only)" OFF)
-set(KAIROS_FUZZ_RUNS 3000 CACHE STRING "Mutated inputs per fuzz target in ctest -L fuzz")
+set(KAIROS_FUZZ_RUNS 10000 CACHE STRING "Mutated inputs per fuzz target in ctest -L fuzz")
 
 set(_fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 # target -> libraries it links -> extra corpus directories / dictionary
