@@ -11,6 +11,18 @@
 
 namespace kairos::scenario {
 
+namespace {
+// A message quotes keys and values from the file: no control character may
+// split it over lines.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  return s;
+}
+}  // namespace
+
+ScenarioError::ScenarioError(const std::string& what) : std::runtime_error(one_line(what)) {}
+
 using detail::Section;
 
 namespace {

@@ -64,6 +64,17 @@ std::string self_dir() {
 
 std::string data_dir() { return self_dir() + "/" KAIROS_DATA_RELDIR; }
 
+CLI::Validator finite_positive() {
+  return CLI::Validator(
+      [](std::string& text) {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v)) return "Failed parsing number: " + text;
+        if (!(std::isfinite(v) && v > 0.0)) return "Number not finite and > 0: (" + text + ")";
+        return std::string();
+      },
+      "POSITIVE");
+}
+
 int parse_cli(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);

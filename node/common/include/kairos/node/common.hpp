@@ -33,6 +33,9 @@ std::string self_dir();
 /// <prefix>/share/kairos when installed, build/share/kairos in the build tree.
 std::string data_dir();
 
+/// CLI11 check for a finite number > 0 (CLI::PositiveNumber lets nan and inf through).
+CLI::Validator finite_positive();
+
 /// Parses argv with CLI11; returns -1 to go on, else the exit code to return
 /// (0 for --help, kExitUsage with a one-line message for a bad command line).
 int parse_cli(CLI::App& app, int argc, char** argv);
