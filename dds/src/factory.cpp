@@ -2,9 +2,8 @@
 //
 // Each backend is a plugin, lib/kairos/libkairos-dds-<vendor>.so, loaded with
 // dlopen the first time a participant of that vendor is made (the ROS 2 rmw
-// pattern). A process therefore maps only the middleware it uses: before,
-// every executable linked both vendors and a Cyclone agent carried ~5.5 MB of
-// libfastrtps in its resident set (bench/FINDINGS.md F3).
+// pattern). A process therefore maps only the middleware it uses
+// (bench/FINDINGS.md F3).
 //
 // Plugin directory, first match: $KAIROS_DDS_PLUGIN_DIR, then relative to the
 // running executable: <exe dir>/KAIROS_DDS_PLUGIN_RELDIR (the installed layout,

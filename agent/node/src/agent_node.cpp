@@ -162,11 +162,10 @@ void AgentNode::handle(const msg::VehicleState& s) {
 }
 
 // Ready only when this side has matched the sim too. The sim starts when
-// *its* writer and reader see us; discovery is not symmetric in time, and
-// with dozens of participants on a loaded host (Fast DDS, N = 64) our reader
-// could still be unmatched 2 s later, so the sim's first state went unanswered
-// and every vehicle was declared hung at step 0. States arriving meanwhile are
-// answered.
+// *its* writer and reader see us, but discovery is not symmetric in time: our
+// reader may match seconds later on a loaded host, and the sim's first state
+// would go unanswered (bench/FINDINGS.md, Fast DDS at N = 64). States
+// arriving meanwhile are answered.
 int AgentNode::wait_matched() {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o_.plan_timeout_s);
   for (;;) {
