@@ -43,7 +43,7 @@ if(KAIROS_BUILD_TESTS)
 endif()
 
 # Components are added as they exist, so parallel work on the tree always configures.
-foreach(dir core sim/dynamics sim/world sim/record agent/control agent/pilot planner/plan scenario dds wire node/common sim/node agent/node planner/node launch net)
+foreach(dir core sim/dynamics sim/world sim/record agent/control agent/pilot planner/plan scenario dds wire mcap node/common sim/node agent/node planner/node launch net)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,0 +1,155 @@
+// node validate.mjs FILE.mcap EXPECTED.json COMPRESSION
+// Checks FILE.mcap with Foxglove's own libraries: @mcap/core's indexed reader
+// (chunk CRCs validated; summary and data-section CRCs recomputed with
+// @foxglove/crc), a full pass of the stream reader, every channel's schema
+// parsed by @foxglove/omgidl-parser, every message decoded by
+// @foxglove/omgidl-serialization and compared exactly with EXPECTED.json
+// (written by kairos-mcap-sample). Exit 0 ok, 1 a check failed, 2 the tools
+// or the file could not be used, 3 bad usage.
+import { readFile } from "node:fs/promises";
+
+let core, support, parser, serialization, crc;
+try {
+  core = await import("@mcap/core");
+  support = await import("@mcap/support");
+  parser = await import("@foxglove/omgidl-parser");
+  serialization = await import("@foxglove/omgidl-serialization");
+  crc = await import("@foxglove/crc");
+} catch (e) {
+  console.error(`validate: Foxglove npm packages missing (${e.code ?? e.message}): run scripts/setup-deps.sh`);
+  process.exit(2);
+}
+
+const [file, expectedPath, compression] = process.argv.slice(2);
+if (!file || !expectedPath || !["none", "lz4", "zstd"].includes(compression)) {
+  console.error("usage: node validate.mjs FILE.mcap EXPECTED.json none|lz4|zstd");
+  process.exit(3);
+}
+
+const failures = [];
+function fail(msg) {
+  failures.push(msg);
+}
+
+// Exact comparison: numbers with Object.is (bitwise for doubles, -0 != 0),
+// 64-bit integers (BigInt when decoded) against their decimal strings.
+function compare(path, got, exp) {
+  if (typeof exp === "string") {
+    if (typeof got !== "bigint" || got.toString() !== exp) fail(`${path}: got ${String(got)}, expected ${exp}`);
+  } else if (typeof exp === "number") {
+    if (!Object.is(got, exp)) fail(`${path}: got ${String(got)}, expected ${exp}`);
+  } else if (Array.isArray(exp)) {
+    const arr = got != null && typeof got[Symbol.iterator] === "function" && typeof got !== "string" ? Array.from(got) : null;
+    if (!arr || arr.length !== exp.length) {
+      fail(`${path}: got ${String(got)}, expected an array of ${exp.length}`);
+      return;
+    }
+    exp.forEach((e, i) => compare(`${path}[${i}]`, arr[i], e));
+  } else {
+    if (got == null || typeof got !== "object") {
+      fail(`${path}: got ${String(got)}, expected a struct`);
+      return;
+    }
+    const gk = Object.keys(got).sort().join(",");
+    const ek = Object.keys(exp).sort().join(",");
+    if (gk !== ek) fail(`${path}: fields {${gk}}, expected {${ek}}`);
+    for (const k of Object.keys(exp)) compare(`${path}.${k}`, got[k], exp[k]);
+  }
+}
+
+let bytes, expected;
+try {
+  bytes = new Uint8Array(await readFile(file));
+  expected = JSON.parse(await readFile(expectedPath, "utf8"));
+} catch (e) {
+  console.error(`validate: ${e.message}`);
+  process.exit(2);
+}
+
+const readable = {
+  size: async () => BigInt(bytes.byteLength),
+  read: async (offset, length) => bytes.subarray(Number(offset), Number(offset + length)),
+};
+
+try {
+  const decompressHandlers = await support.loadDecompressHandlers();
+  const reader = await core.McapIndexedReader.Initialize({ readable, decompressHandlers });
+
+  // CRCs of the data section and of the summary section, recomputed.
+  if (!reader.dataSectionCrc) fail("Data End carries no data-section CRC");
+  else if (crc.crc32(bytes.subarray(0, Number(reader.dataEndOffset))) !== reader.dataSectionCrc)
+    fail("data-section CRC mismatch");
+  const footerOffset = bytes.byteLength - 8 - (1 + 8 + 20);
+  if (!reader.footer.summaryCrc) fail("Footer carries no summary CRC");
+  else if (crc.crc32(bytes.subarray(Number(reader.footer.summaryStart), footerOffset + 1 + 8 + 16)) !== reader.footer.summaryCrc)
+    fail("summary CRC mismatch");
+
+  // Chunks: several, all with the requested compression and message indexes.
+  const want = compression === "none" ? "" : compression;
+  if (reader.chunkIndexes.length < 2) fail(`only ${reader.chunkIndexes.length} chunk(s): chunk boundaries untested`);
+  for (const ci of reader.chunkIndexes) {
+    if (ci.compression !== want) fail(`chunk at ${ci.chunkStartOffset} compressed '${ci.compression}', expected '${want}'`);
+    if (ci.messageIndexOffsets.size === 0) fail(`chunk at ${ci.chunkStartOffset} has no message index`);
+  }
+  if (reader.statistics?.chunkCount !== reader.chunkIndexes.length) fail("Statistics.chunkCount != number of Chunk Index records");
+  if (reader.statistics?.messageCount !== BigInt(expected.length))
+    fail(`Statistics.messageCount ${reader.statistics?.messageCount}, expected ${expected.length}`);
+
+  // Schemas parse; one decoder per channel.
+  const decoders = new Map();
+  for (const [id, ch] of reader.channelsById) {
+    const schema = reader.schemasById.get(ch.schemaId);
+    if (!schema) {
+      fail(`channel ${ch.topic} has no schema`);
+      continue;
+    }
+    if (schema.encoding !== "omgidl" || ch.messageEncoding !== "cdr")
+      fail(`channel ${ch.topic}: schema encoding ${schema.encoding}, message encoding ${ch.messageEncoding}`);
+    const defs = parser.parseIDL(new TextDecoder().decode(schema.data));
+    decoders.set(id, { topic: ch.topic, schema: schema.name, reader: new serialization.MessageReader(schema.name, defs) });
+  }
+
+  const byKey = new Map(expected.map((e) => [`${e.topic}#${e.sequence}`, e]));
+  let seen = 0;
+  let lastLog = -1n;
+  for await (const m of reader.readMessages({ validateCrcs: true })) {
+    const d = decoders.get(m.channelId);
+    const key = `${d?.topic}#${m.sequence}`;
+    const e = byKey.get(key);
+    if (!d || !e) {
+      fail(`unexpected message ${key}`);
+      continue;
+    }
+    byKey.delete(key);
+    ++seen;
+    if (m.logTime < lastLog) fail(`${key}: out of log-time order`);
+    lastLog = m.logTime;
+    if (d.schema !== e.schema) fail(`${key}: schema ${d.schema}, expected ${e.schema}`);
+    if (m.logTime.toString() !== e.log_time) fail(`${key}: log time ${m.logTime}, expected ${e.log_time}`);
+    if (m.publishTime.toString() !== e.publish_time) fail(`${key}: publish time ${m.publishTime}, expected ${e.publish_time}`);
+    compare(key, d.reader.readMessage(m.data), e.value);
+  }
+  for (const key of byKey.keys()) fail(`missing message ${key}`);
+
+  // The stream reader walks every record of the file, validating chunk CRCs.
+  const stream = new core.McapStreamReader({ decompressHandlers, validateCrcs: true });
+  stream.append(bytes);
+  let streamed = 0;
+  let footer = false;
+  for (let r; (r = stream.nextRecord()); ) {
+    if (r.type === "Message") ++streamed;
+    if (r.type === "Footer") footer = true;
+  }
+  if (!stream.done() || !footer) fail("stream reader did not reach the footer and closing magic");
+  if (streamed !== expected.length) fail(`stream reader saw ${streamed} messages, expected ${expected.length}`);
+
+  if (failures.length > 0) {
+    for (const f of failures.slice(0, 20)) console.error(`validate: ${file}: ${f}`);
+    if (failures.length > 20) console.error(`validate: ... ${failures.length - 20} more`);
+    process.exit(1);
+  }
+  console.log(`validate: ${file}: ${seen} messages on ${decoders.size} channels in ${reader.chunkIndexes.length} ${want || "uncompressed"} chunks decode as expected`);
+} catch (e) {
+  console.error(`validate: ${file}: ${e.message}`);
+  process.exit(1);
+}
