@@ -15,6 +15,7 @@ add_library(kairos_mcap STATIC
   src/crc32.cpp
   src/writer.cpp
   src/kairos_cdr.cpp
+  src/kairos_recording.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/kairos_idl.cpp)
 target_include_directories(kairos_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kairos_mcap PUBLIC kairos_dds_api PRIVATE PkgConfig::KAIROS_LZ4 PkgConfig::KAIROS_ZSTD)

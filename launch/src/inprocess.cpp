@@ -9,11 +9,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include "exit_codes.hpp"
 #include "kairos/agent/pilot.hpp"
+#include "kairos/mcap/kairos_recording.hpp"
 #include "kairos/record/metrics_json.hpp"
 #include "kairos/record/recorder.hpp"
+#include "kairos/wire/wire.hpp"
 #include "kairos/world/world.hpp"
 
 namespace kairos::launch {
@@ -70,6 +73,17 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
   ro.log_every = rs.log_every;
   ro.dt_s = s.dt_s;
   record::Recorder recorder(plans.vehicles, ro);
+  // run.mcap: the channels a DDS run carries, log and publish time = sim time.
+  std::optional<mcap::KairosRecording> mcap_out;
+  if (o.record) {
+    mcap_out.emplace(o.out_dir + "/run.mcap");
+    wire::PlanHeader h;
+    h.n_vehicles = static_cast<std::uint32_t>(rs.agents);
+    for (const auto& vp : plans.vehicles) {
+      h.target_w = s.mission == scenario::MissionType::kCatch ? s.catch_mission.target_w : vp.contact_w;
+      mcap_out->plan(wire::to_msg(vp, h), 0, 0);
+    }
+  }
 
   std::vector<core::VehicleState> truth(rs.agents);
   std::vector<core::Command> commands(rs.agents);
@@ -88,6 +102,17 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
       truth[i] = world.truth(i);
     }
     recorder.record(k, truth, measured, commands);
+    if (mcap_out) {
+      const auto t_ns = static_cast<std::uint64_t>(std::llround(t * 1e9));
+      for (std::size_t i = 0; i < rs.agents; ++i) {
+        const auto id = static_cast<std::uint32_t>(i);
+        mcap_out->state(wire::to_msg(id, k, t, measured[i]), t_ns, t_ns);
+        mcap_out->command(wire::to_msg(id, k, commands[i]), t_ns, t_ns);
+      }
+      if (k % 20 == 0 || k == rs.steps)
+        for (std::size_t c = 0; c < wire::swarm_chunks(rs.agents); ++c)
+          mcap_out->swarm(wire::to_swarm_chunk(static_cast<std::uint32_t>(c), k, t, truth), t_ns, t_ns);
+    }
     if (k < rs.steps) world.step(commands);
     if (o.progress && (k & 1023) == 0) {
       const auto now = std::chrono::steady_clock::now();
@@ -101,6 +126,7 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (o.progress) std::fprintf(stderr, "\n");
 
+  if (mcap_out) mcap_out->close();
   record::RunMetrics m = recorder.finish();
   for (std::size_t i = 0; i < rs.agents; ++i) m.vehicles[i].rejected_commands = world.counters(i).rejected_nonfinite;
   record::RunInfo info;

@@ -18,6 +18,7 @@ struct RunOptions {
   double log_hz = 0.0;         ///< 0: the scenario's (thinned for large N)
   bool plot = true;
   bool progress = false;       ///< progress line on stderr
+  bool record = false;         ///< write run.mcap: every kairos topic, stamped with sim time
 };
 
 /// Resolved run parameters shared by every mode.

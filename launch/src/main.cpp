@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   run->add_option("--fault", faults, "test hook: ID:SPEC passes --fault SPEC to agent ID (e.g. 1:hang-at-step:2000)");
   run->add_option("--timeout-s", dist.timeout_s, "bound on the whole run [s] (default: derived from the scenario)");
   run->add_flag("--no-plot", no_plot, "do not render plot.png");
+  run->add_flag("--record", opt.record, "write run.mcap (MCAP, opens in Foxglove) in the run directory; --inprocess only for now");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -93,6 +94,10 @@ int main(int argc, char** argv) {
       const int rc = launch::run_inprocess(s, opt, g_stop);
       launch::print_summary(opt.out_dir);
       return rc;
+    }
+    if (opt.record) {
+      std::fprintf(stderr, "kairos: --record needs --inprocess (recording a DDS run is not implemented yet)\n");
+      return launch::kExitUsage;
     }
     // Vendors are checked here so that a typo is one line, not N failing children.
     for (const std::string* v : {&dist.dds, &dist.dds_sim, &dist.dds_planner, &dist.dds_agents})

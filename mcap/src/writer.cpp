@@ -22,6 +22,11 @@ using Bytes = std::vector<std::uint8_t>;
 
 void put_u8(Bytes& b, std::uint8_t v) { b.push_back(v); }
 template <class T>
+std::uint8_t* store_le(std::uint8_t* p, T v) {
+  for (std::size_t i = 0; i < sizeof(T); ++i) *p++ = static_cast<std::uint8_t>(v >> (8 * i));
+  return p;
+}
+template <class T>
 void put_le(Bytes& b, T v) {
   for (std::size_t i = 0; i < sizeof(T); ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
 }
@@ -187,13 +192,17 @@ void McapWriter::write(ChannelId channel, std::uint32_t sequence, std::uint64_t 
   Channel& c = channels_[channel];
   if (c.index.empty()) chunk_channels_.push_back(channel);
   c.index.emplace_back(log_time_ns, chunk_.size());
-  put_u8(chunk_, kMessage);
-  put_u64(chunk_, kMessageFixed + size);
-  put_u16(chunk_, channel);
-  put_u32(chunk_, sequence);
-  put_u64(chunk_, log_time_ns);
-  put_u64(chunk_, publish_time_ns);
-  put_bytes(chunk_, data, size);
+  // Hot path: one resize, fields stored in place.
+  const std::size_t at = chunk_.size();
+  chunk_.resize(at + 9 + kMessageFixed + size);
+  std::uint8_t* p = chunk_.data() + at;
+  *p++ = kMessage;
+  p = store_le(p, static_cast<std::uint64_t>(kMessageFixed + size));
+  p = store_le(p, channel);
+  p = store_le(p, sequence);
+  p = store_le(p, log_time_ns);
+  p = store_le(p, publish_time_ns);
+  if (size != 0) std::memcpy(p, data, size);
   ++c.count;
 
   if (!chunk_has_messages_) {

@@ -15,3 +15,12 @@ foreach(c none lz4 zstd)
     COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_out}/sample-${c}.mcap ${_out}/expected.json ${c})
   set_tests_properties(record_foxglove_${c} PROPERTIES LABELS record FIXTURES_REQUIRED record_sample TIMEOUT 60)
 endforeach()
+
+# The in-process run writes run.mcap (every kairos topic) that Foxglove's
+# readers open, with every schema parsed and every message decoded.
+set(_run ${CMAKE_CURRENT_BINARY_DIR}/inprocess_run)
+add_test(NAME record_inprocess_run
+  COMMAND kairos run ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml --inprocess --record --no-plot --out ${_run})
+set_tests_properties(record_inprocess_run PROPERTIES LABELS record FIXTURES_SETUP record_inprocess TIMEOUT 60)
+add_test(NAME record_inprocess_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_run}/run.mcap)
+set_tests_properties(record_inprocess_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_inprocess TIMEOUT 60)

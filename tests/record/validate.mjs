@@ -1,10 +1,11 @@
-// node validate.mjs FILE.mcap EXPECTED.json COMPRESSION
+// node validate.mjs FILE.mcap [EXPECTED.json COMPRESSION]
 // Checks FILE.mcap with Foxglove's own libraries: @mcap/core's indexed reader
 // (chunk CRCs validated; summary and data-section CRCs recomputed with
 // @foxglove/crc), a full pass of the stream reader, every channel's schema
 // parsed by @foxglove/omgidl-parser, every message decoded by
 // @foxglove/omgidl-serialization and compared exactly with EXPECTED.json
-// (written by kairos-mcap-sample). Exit 0 ok, 1 a check failed, 2 the tools
+// (written by kairos-mcap-sample); without EXPECTED.json every message is
+// only decoded (a kairos run's run.mcap). Exit 0 ok, 1 a check failed, 2 the tools
 // or the file could not be used, 3 bad usage.
 import { readFile } from "node:fs/promises";
 
@@ -21,8 +22,8 @@ try {
 }
 
 const [file, expectedPath, compression] = process.argv.slice(2);
-if (!file || !expectedPath || !["none", "lz4", "zstd"].includes(compression)) {
-  console.error("usage: node validate.mjs FILE.mcap EXPECTED.json none|lz4|zstd");
+if (!file || (expectedPath && !["none", "lz4", "zstd"].includes(compression))) {
+  console.error("usage: node validate.mjs FILE.mcap [EXPECTED.json none|lz4|zstd]");
   process.exit(3);
 }
 
@@ -60,7 +61,7 @@ function compare(path, got, exp) {
 let bytes, expected;
 try {
   bytes = new Uint8Array(await readFile(file));
-  expected = JSON.parse(await readFile(expectedPath, "utf8"));
+  expected = expectedPath ? JSON.parse(await readFile(expectedPath, "utf8")) : null;
 } catch (e) {
   console.error(`validate: ${e.message}`);
   process.exit(2);
@@ -86,14 +87,16 @@ try {
 
   // Chunks: several, all with the requested compression and message indexes.
   const want = compression === "none" ? "" : compression;
-  if (reader.chunkIndexes.length < 2) fail(`only ${reader.chunkIndexes.length} chunk(s): chunk boundaries untested`);
+  if (expected && reader.chunkIndexes.length < 2) fail(`only ${reader.chunkIndexes.length} chunk(s): chunk boundaries untested`);
   for (const ci of reader.chunkIndexes) {
-    if (ci.compression !== want) fail(`chunk at ${ci.chunkStartOffset} compressed '${ci.compression}', expected '${want}'`);
+    if (expected && ci.compression !== want) fail(`chunk at ${ci.chunkStartOffset} compressed '${ci.compression}', expected '${want}'`);
     if (ci.messageIndexOffsets.size === 0) fail(`chunk at ${ci.chunkStartOffset} has no message index`);
   }
   if (reader.statistics?.chunkCount !== reader.chunkIndexes.length) fail("Statistics.chunkCount != number of Chunk Index records");
-  if (reader.statistics?.messageCount !== BigInt(expected.length))
-    fail(`Statistics.messageCount ${reader.statistics?.messageCount}, expected ${expected.length}`);
+  const total = expected ? BigInt(expected.length) : reader.statistics?.messageCount;
+  if (total === undefined) fail("no Statistics record");
+  else if (reader.statistics.messageCount !== total)
+    fail(`Statistics.messageCount ${reader.statistics?.messageCount}, expected ${total}`);
 
   // Schemas parse; one decoder per channel.
   const decoders = new Map();
@@ -109,19 +112,24 @@ try {
     decoders.set(id, { topic: ch.topic, schema: schema.name, reader: new serialization.MessageReader(schema.name, defs) });
   }
 
-  const byKey = new Map(expected.map((e) => [`${e.topic}#${e.sequence}`, e]));
+  const byKey = expected ? new Map(expected.map((e) => [`${e.topic}#${e.sequence}`, e])) : null;
   let seen = 0;
   let lastLog = -1n;
   for await (const m of reader.readMessages({ validateCrcs: true })) {
     const d = decoders.get(m.channelId);
     const key = `${d?.topic}#${m.sequence}`;
+    ++seen;
+    if (!byKey) {
+      if (d) d.reader.readMessage(m.data);
+      else fail(`message ${key} on an unknown channel`);
+      continue;
+    }
     const e = byKey.get(key);
     if (!d || !e) {
       fail(`unexpected message ${key}`);
       continue;
     }
     byKey.delete(key);
-    ++seen;
     if (m.logTime < lastLog) fail(`${key}: out of log-time order`);
     lastLog = m.logTime;
     if (d.schema !== e.schema) fail(`${key}: schema ${d.schema}, expected ${e.schema}`);
@@ -129,7 +137,7 @@ try {
     if (m.publishTime.toString() !== e.publish_time) fail(`${key}: publish time ${m.publishTime}, expected ${e.publish_time}`);
     compare(key, d.reader.readMessage(m.data), e.value);
   }
-  for (const key of byKey.keys()) fail(`missing message ${key}`);
+  if (byKey) for (const key of byKey.keys()) fail(`missing message ${key}`);
 
   // The stream reader walks every record of the file, validating chunk CRCs.
   const stream = new core.McapStreamReader({ decompressHandlers, validateCrcs: true });
@@ -141,14 +149,14 @@ try {
     if (r.type === "Footer") footer = true;
   }
   if (!stream.done() || !footer) fail("stream reader did not reach the footer and closing magic");
-  if (streamed !== expected.length) fail(`stream reader saw ${streamed} messages, expected ${expected.length}`);
+  if (BigInt(streamed) !== total) fail(`stream reader saw ${streamed} messages, expected ${total}`);
 
   if (failures.length > 0) {
     for (const f of failures.slice(0, 20)) console.error(`validate: ${file}: ${f}`);
     if (failures.length > 20) console.error(`validate: ... ${failures.length - 20} more`);
     process.exit(1);
   }
-  console.log(`validate: ${file}: ${seen} messages on ${decoders.size} channels in ${reader.chunkIndexes.length} ${want || "uncompressed"} chunks decode as expected`);
+  console.log(`validate: ${file}: ${seen} messages on ${decoders.size} channels in ${reader.chunkIndexes.length} chunks ${expected ? "decode as expected" : "decode"}`);
 } catch (e) {
   console.error(`validate: ${file}: ${e.message}`);
   process.exit(1);
