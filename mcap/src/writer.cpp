@@ -83,21 +83,34 @@ std::string_view compression_name(Compression c) {
 
 McapWriter::McapWriter(const std::string& path, WriterOptions options) : path_(path), opt_(std::move(options)) {
   if (opt_.chunk_size == 0) throw McapError("mcap: chunk_size must be > 0 (" + path_ + ")");
-  file_ = std::fopen(path_.c_str(), "wb");
-  if (file_ == nullptr) fail("cannot create the file");
-  spool_ = std::tmpfile();
-  if (spool_ == nullptr) fail("cannot create a temporary file for the chunk index (check TMPDIR)");
-  if (opt_.compression == Compression::kZstd) {
-    zstd_ = ZSTD_createCCtx();
-    if (zstd_ == nullptr) fail("cannot create a zstd context");
+  try {
+    file_ = std::fopen(path_.c_str(), "wb");
+    if (file_ == nullptr) fail("cannot create the file");
+    spool_ = std::tmpfile();
+    if (spool_ == nullptr) fail("cannot create a temporary file for the chunk index (check TMPDIR)");
+    if (opt_.compression == Compression::kZstd) {
+      zstd_ = ZSTD_createCCtx();
+      if (zstd_ == nullptr) fail("cannot create a zstd context");
+    }
+    out(kMagic, sizeof kMagic);
+    Bytes h;
+    const std::size_t at = begin_record(h, kHeader);
+    put_str(h, opt_.profile);
+    put_str(h, opt_.library);
+    end_record(h, at);
+    out(h.data(), h.size());
+  } catch (...) {
+    release();  // no destructor runs for a constructor that throws
+    throw;
   }
-  out(kMagic, sizeof kMagic);
-  Bytes h;
-  const std::size_t at = begin_record(h, kHeader);
-  put_str(h, opt_.profile);
-  put_str(h, opt_.library);
-  end_record(h, at);
-  out(h.data(), h.size());
+}
+
+void McapWriter::release() noexcept {
+  if (file_ != nullptr) std::fclose(file_);
+  if (spool_ != nullptr) std::fclose(spool_);
+  ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_));
+  file_ = spool_ = nullptr;
+  zstd_ = nullptr;
 }
 
 McapWriter::~McapWriter() {
@@ -108,9 +121,7 @@ McapWriter::~McapWriter() {
       // Reported only to callers of close().
     }
   }
-  if (file_ != nullptr) std::fclose(file_);
-  if (spool_ != nullptr) std::fclose(spool_);
-  ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_));
+  release();
 }
 
 void McapWriter::fail(const std::string& what) const {

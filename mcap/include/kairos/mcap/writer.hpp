@@ -99,7 +99,7 @@ class McapWriter {
   void write_chunk();
   void append_schema_record(std::vector<std::uint8_t>& b, SchemaId id) const;
   void append_channel_record(std::vector<std::uint8_t>& b, ChannelId id) const;
-  void begin_chunk_record();
+  void release() noexcept;
 
   std::string path_;
   WriterOptions opt_;
