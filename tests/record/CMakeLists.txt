@@ -17,10 +17,11 @@ foreach(c none lz4 zstd)
 endforeach()
 
 # The in-process run writes run.mcap (every kairos topic) that Foxglove's
-# readers open, with every schema parsed and every message decoded.
+# readers open, with every schema parsed, every message decoded and every
+# decoded VehicleState equal to the measured state in trajectory.csv.
 set(_run ${CMAKE_CURRENT_BINARY_DIR}/inprocess_run)
 add_test(NAME record_inprocess_run
   COMMAND kairos run ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml --inprocess --record --no-plot --out ${_run})
 set_tests_properties(record_inprocess_run PROPERTIES LABELS record FIXTURES_SETUP record_inprocess TIMEOUT 60)
-add_test(NAME record_inprocess_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_run}/run.mcap)
+add_test(NAME record_inprocess_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_run}/run.mcap --csv ${_run}/trajectory.csv)
 set_tests_properties(record_inprocess_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_inprocess TIMEOUT 60)

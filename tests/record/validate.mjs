@@ -1,11 +1,13 @@
-// node validate.mjs FILE.mcap [EXPECTED.json COMPRESSION]
+// node validate.mjs FILE.mcap [EXPECTED.json COMPRESSION | --csv trajectory.csv]
 // Checks FILE.mcap with Foxglove's own libraries: @mcap/core's indexed reader
 // (chunk CRCs validated; summary and data-section CRCs recomputed with
 // @foxglove/crc), a full pass of the stream reader, every channel's schema
 // parsed by @foxglove/omgidl-parser, every message decoded by
 // @foxglove/omgidl-serialization and compared exactly with EXPECTED.json
 // (written by kairos-mcap-sample); without EXPECTED.json every message is
-// only decoded (a kairos run's run.mcap). Exit 0 ok, 1 a check failed, 2 the tools
+// only decoded (a kairos run's run.mcap); with --csv every decoded
+// VehicleState of a logged (step, id) must equal the measured state of that
+// trajectory.csv row (printed with %.9g, so to 1e-8 relative). Exit 0 ok, 1 a check failed, 2 the tools
 // or the file could not be used, 3 bad usage.
 import { readFile } from "node:fs/promises";
 
@@ -21,9 +23,11 @@ try {
   process.exit(2);
 }
 
-const [file, expectedPath, compression] = process.argv.slice(2);
-if (!file || (expectedPath && !["none", "lz4", "zstd"].includes(compression))) {
-  console.error("usage: node validate.mjs FILE.mcap [EXPECTED.json none|lz4|zstd]");
+const args = process.argv.slice(2);
+const csvPath = args[1] === "--csv" ? args[2] : undefined;
+const [file, expectedPath, compression] = csvPath ? [args[0]] : args;
+if (!file || (args[1] === "--csv" && !csvPath) || (expectedPath && !["none", "lz4", "zstd"].includes(compression))) {
+  console.error("usage: node validate.mjs FILE.mcap [EXPECTED.json none|lz4|zstd | --csv trajectory.csv]");
   process.exit(3);
 }
 
@@ -58,10 +62,35 @@ function compare(path, got, exp) {
   }
 }
 
-let bytes, expected;
+let bytes, expected, csvRows;
 try {
   bytes = new Uint8Array(await readFile(file));
   expected = expectedPath ? JSON.parse(await readFile(expectedPath, "utf8")) : null;
+  if (csvPath) {
+    const lines = (await readFile(csvPath, "utf8")).trim().split("\n");
+    const head = lines[0].split(",");
+    const col = (name) => {
+      const i = head.indexOf(name);
+      if (i < 0) throw new Error(`${csvPath}: no column ${name}`);
+      return i;
+    };
+    const cols = {
+      t_s: [col("t_s")],
+      p_w: ["pm_x", "pm_y", "pm_z"].map(col),
+      v_w: ["vm_x", "vm_y", "vm_z"].map(col),
+      q_wb: ["qm_w", "qm_x", "qm_y", "qm_z"].map(col),
+      omega_b: ["wm_x", "wm_y", "wm_z"].map(col),
+    };
+    const iStep = col("step");
+    const iId = col("id");
+    csvRows = new Map();
+    for (const line of lines.slice(1)) {
+      const f = line.split(",");
+      const row = {};
+      for (const [k, idx] of Object.entries(cols)) row[k] = idx.map((i) => Number(f[i]));
+      csvRows.set(`${f[iStep]}/${f[iId]}`, row);
+    }
+  }
 } catch (e) {
   console.error(`validate: ${e.message}`);
   process.exit(2);
@@ -120,8 +149,22 @@ try {
     const key = `${d?.topic}#${m.sequence}`;
     ++seen;
     if (!byKey) {
-      if (d) d.reader.readMessage(m.data);
-      else fail(`message ${key} on an unknown channel`);
+      if (!d) {
+        fail(`message ${key} on an unknown channel`);
+        continue;
+      }
+      const v = d.reader.readMessage(m.data);
+      const row = csvRows && d.schema === "kairos::msg::VehicleState" ? csvRows.get(`${v.step}/${v.id}`) : undefined;
+      if (row) {
+        csvRows.delete(`${v.step}/${v.id}`);
+        for (const [k, want] of Object.entries(row)) {
+          const got = k === "t_s" ? [v.t_s] : Array.from(v[k]);
+          want.forEach((w, i) => {
+            if (!(Math.abs(got[i] - w) <= 1e-8 * Math.abs(w) + 1e-15))
+              fail(`${key}: ${k}[${i}] = ${got[i]}, trajectory.csv step ${v.step} id ${v.id} has ${w}`);
+          });
+        }
+      }
       continue;
     }
     const e = byKey.get(key);
@@ -138,6 +181,7 @@ try {
     compare(key, d.reader.readMessage(m.data), e.value);
   }
   if (byKey) for (const key of byKey.keys()) fail(`missing message ${key}`);
+  if (csvRows) for (const key of csvRows.keys()) fail(`trajectory.csv row step/id ${key} has no VehicleState in the file`);
 
   // The stream reader walks every record of the file, validating chunk CRCs.
   const stream = new core.McapStreamReader({ decompressHandlers, validateCrcs: true });
@@ -156,7 +200,7 @@ try {
     if (failures.length > 20) console.error(`validate: ... ${failures.length - 20} more`);
     process.exit(1);
   }
-  console.log(`validate: ${file}: ${seen} messages on ${decoders.size} channels in ${reader.chunkIndexes.length} chunks ${expected ? "decode as expected" : "decode"}`);
+  console.log(`validate: ${file}: ${seen} messages on ${decoders.size} channels in ${reader.chunkIndexes.length} chunks ${expected ? "decode as expected" : csvPath ? "decode, states equal to trajectory.csv" : "decode"}`);
 } catch (e) {
   console.error(`validate: ${file}: ${e.message}`);
   process.exit(1);
