@@ -6,7 +6,7 @@ target_link_libraries(kairos_launch_cli PUBLIC kairos_scenario kairos_node_commo
 kairos_warnings(kairos_launch_cli)
 
 add_executable(kairos src/main.cpp src/inprocess.cpp src/distributed.cpp src/supervisor.cpp)
-target_link_libraries(kairos PRIVATE kairos_launch_cli kairos_scenario kairos_pilot kairos_world kairos_record kairos_dds kairos_node_common
+target_link_libraries(kairos PRIVATE kairos_launch_cli kairos_scenario kairos_pilot kairos_world kairos_record kairos_dds kairos_node_common kairos_mcap kairos_wire
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 kairos_warnings(kairos)
 # `kairos run` starts these from its own directory.
