@@ -14,7 +14,7 @@
 
 #include "agent_node.hpp"
 #include "cli.hpp"
-#include "exit_codes.hpp"
+#include "kairos/node/exit_codes.hpp"
 #include "fuzz_input.hpp"
 
 namespace {
@@ -39,7 +39,7 @@ void launcher(std::size_t agents, const std::string& words) {
   std::ostringstream out, err;
   auto parsed = launch::parse_args(static_cast<int>(argv.size()), argv.data(), out, err);
   if (const int* rc = std::get_if<int>(&parsed)) {
-    expect(*rc == 0 || *rc == launch::kExitUsage, "parse_args returned exit code " + std::to_string(*rc));
+    expect(*rc == 0 || *rc == node::kExitUsage, "parse_args returned exit code " + std::to_string(*rc));
     expect(*rc != 0 || !out.str().empty(), "exit 0 without help text");
     expect(*rc == 0 || !err.str().empty(), "usage error without a message");
     return;
