@@ -32,7 +32,7 @@ noise:                 # white, zero mean; motion-capture class sensors
 
 controller:            # model-free quaternion SMC + TBG (agent/control); no m, no J in here
   preset: catch        # start from agent/control/src/gains.cpp catch_gains(); keys below override
-  u_filter_hz: 10.0    # u is low-passed before building T_d, q_d and u' (rejects sensor noise)
+  u_filter_hz: 20.0    # u is low-passed before building T_d, q_d and u' (rejects sensor noise); 10 Hz loses the light airframes
   position:            # eqs (41)-(51), per axis
     kd: 15.0           # K_bar_d [N s/m]
     alpha: 8.0         # alpha_bar after the TBG windows [1/s]
@@ -40,7 +40,7 @@ controller:            # model-free quaternion SMC + TBG (agent/control); no m, 
     k: 10.0            # k_bar of S_bar_d [1/s]
     switching: sat     # sat(x/phi) (sgn: the paper's, chatters with noise)
     phi: 0.5           # [m/s]
-    tbg_delta: 1.0e-3  # z(t_b)/z(t0) = (delta/(1+delta))^(1+eps) = 5e-4
+    tbg_delta: 1.0e-4  # z(t_b)/z(t0) = (delta/(1+delta))^(1+eps) = 4e-5
     tbg_epsilon: 0.1
   attitude:            # eqs (4)-(23)
     kd: 0.8            # K_d [N m s/rad]

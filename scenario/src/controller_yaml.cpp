@@ -40,6 +40,7 @@ void parse_controller_section(Section& c, control::ControllerParams& p) {
   P.tbg_delta = pos.number("tbg_delta", P.tbg_delta, 1e-9, 0.5);
   P.tbg_epsilon = pos.number("tbg_epsilon", P.tbg_epsilon, 0.0, 1.0);
   P.zero_p = pos.number("zero_p", P.zero_p, 0.0);
+  P.u_max_n = pos.positive("u_max_n", P.u_max_n);
   pos.finish();
 
   Section att = c.section("attitude");
@@ -57,6 +58,8 @@ void parse_controller_section(Section& c, control::ControllerParams& p) {
   A.tbg_epsilon = att.number("tbg_epsilon", A.tbg_epsilon, 0.0, 1.0);
   A.q0e_min = att.number("q0e_min", A.q0e_min, 1e-3, 1.0);
   A.zero_p = att.number("zero_p", A.zero_p, 0.0);
+  A.torque_max_nm = att.vec3("torque_max_nm", A.torque_max_nm);
+  if ((A.torque_max_nm.array() <= 0).any()) att.fail("torque_max_nm", "torque_max_nm must be positive on every axis");
   att.finish();
 
   Section des = c.section("desired");

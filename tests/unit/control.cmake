@@ -9,3 +9,10 @@ foreach(_kairos_ctl_test test_tbg test_attitude_smc test_control_desired_attitud
     gtest_discover_tests(${_kairos_ctl_test} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
   endif()
 endforeach()
+
+# The airframe envelope through whole catch runs (world + pilot + scenario).
+add_executable(test_control_envelope ${CMAKE_CURRENT_LIST_DIR}/test_control_envelope.cpp)
+target_link_libraries(test_control_envelope PRIVATE GTest::gtest_main kairos_pilot kairos_scenario kairos_world)
+target_compile_definitions(test_control_envelope PRIVATE KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+kairos_warnings(test_control_envelope)
+gtest_discover_tests(test_control_envelope PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)

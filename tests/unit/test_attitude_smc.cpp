@@ -162,3 +162,25 @@ TEST(AttitudeSmc, StartsOnTheSlidingSurfaceAndLatchesSdToZero) {
   EXPECT_TRUE(latched);
   EXPECT_EQ(smc.state().s_d.norm(), 0.0);
 }
+
+// Safety envelope: a torque demand far beyond torque_max_nm is clamped per
+// axis, reported, and the sliding integral sigma does not wind up while the
+// axis is held at the limit (conditional integration).
+TEST(AttitudeSmcEnvelope, ClampsTorquePerAxisAndStopsSigmaWindingWhileSaturated) {
+  kairos::control::AttitudeSmcParams p;
+  p.tbg_s = 0.0;
+  p.torque_max_nm = Eigen::Vector3d(0.1, 0.2, 0.3);
+  kairos::control::AttitudeSmc smc(p);
+  const Eigen::Quaterniond q = quat_from_rpy(1.0, -1.0, 1.0);  // large error on every axis
+  Eigen::Vector3d sigma_first;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d tau = smc.update(q, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(),
+                                           Eigen::Vector3d::Zero(), k * 1e-3, 1e-3);
+    for (int i = 0; i < 3; ++i) EXPECT_LE(std::fabs(tau[i]), p.torque_max_nm[i] * (1 + 1e-12));
+    if (k == 200) sigma_first = smc.state().sigma;
+  }
+  EXPECT_TRUE(smc.state().saturated);
+  // Held error, so without anti-windup sigma would grow by sw * dt each step
+  // (|sw| = 1 outside the boundary layer): 1.8 s more on every axis.
+  EXPECT_LT((smc.state().sigma - sigma_first).cwiseAbs().maxCoeff(), 1e-9);
+}

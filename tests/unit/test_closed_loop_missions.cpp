@@ -136,10 +136,10 @@ TEST(ClosedLoopCatch, ReachesTheContactPointAtTbThenTracksTheCircleUnderNoiseAnd
               "max %.2f mm, take-off fall %.1f mm, max |tau| %.2f N m, max T %.2f N\n",
               r.e0[0], 1e3 * r.e_tb[0], ratio, 1e3 * r.e_tb[1], 1e3 * r.rms, 1e3 * r.max_err, -1e3 * r.min_dz_start,
               r.max_torque, r.max_thrust);
-  EXPECT_LE(r.e_tb[0], 5e-3);   // brief: e(t_b) <= 5 mm  (measured ~1.2 mm)
-  EXPECT_LE(ratio, 2e-3);       // brief: e(t_b)/e0 <= 2e-3 (measured ~7e-4)
+  EXPECT_LE(r.e_tb[0], 1e-3);   // issue #12: <= 1 mm over the envelope (measured 0.26 mm; brief: 5 mm)
+  EXPECT_LE(ratio, 2e-3);       // brief: e(t_b)/e0 <= 2e-3 (measured 1.5e-4)
   EXPECT_LE(r.e_tb[1], 5e-3);   // second TBG phase lands on the circle too
-  EXPECT_LE(r.rms, 5e-3);       // brief: RMS after the last TBG <= 5 mm (measured ~0.4 mm)
+  EXPECT_LE(r.rms, 1e-3);       // issue #12: <= 1 mm (measured 0.35 mm; brief: 5 mm)
 }
 
 // Arrival time independent of initial conditions and of the plant: one gain

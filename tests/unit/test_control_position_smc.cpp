@@ -62,3 +62,22 @@ TEST(PositionSmc, NewPhaseRestartsSdSoThatAReferenceJumpDoesNotJumpU) {
   }
   EXPECT_NEAR(t_latch, std::log(0.5 / smc.params().zero_p) / smc.params().k, 2e-3);
 }
+
+// Safety envelope: |u| never exceeds u_max_n (direction kept), it is
+// reported, and sigma stops integrating outward while saturated.
+TEST(PositionSmcEnvelope, CapsTheForceAndStopsSigmaWindingWhileSaturated) {
+  kairos::control::PositionSmcParams p;
+  p.u_max_n = 5.0;
+  PositionSmc smc(p);
+  Reference ref;
+  ref.p_w = Eigen::Vector3d(30.0, -20.0, 10.0);  // 38 m away, no TBG
+  Eigen::Vector3d sigma_first;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d u = smc.update(k * 1e-3, 1e-3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), ref);
+    EXPECT_LE(u.norm(), p.u_max_n * (1 + 1e-12));
+    if (k == 200) sigma_first = smc.state().sigma;
+  }
+  EXPECT_TRUE(smc.state().saturated);
+  EXPECT_GT(smc.state().u.normalized().dot(ref.p_w.normalized()), 0.99);  // pushes toward the reference
+  EXPECT_LT((smc.state().sigma - sigma_first).cwiseAbs().maxCoeff(), 1e-9);
+}

@@ -76,9 +76,24 @@ Eigen::Vector3d AttitudeSmc::update(const Eigen::Quaterniond& q, const Eigen::Ve
   started_ = true;
 
   st_.s_q = st_.s - st_.s_d;                                // (14)
-  st_.sigma += switching(p.switching, st_.s_q, p.phi) * dt;  // (13), explicit Euler
+  const Eigen::Vector3d sw = switching(p.switching, st_.s_q, p.phi);
+  st_.sigma += sw * dt;                                      // (13), explicit Euler
   st_.s_r = st_.s_q + p.gamma.cwiseProduct(st_.sigma);       // (17)
   st_.torque = -p.kd.cwiseProduct(st_.s_r);                  // (23)
+  // Safety envelope (see torque_max_nm): per axis, undo the step's
+  // integration if it pushed S_r outward, then clamp.
+  st_.saturated = false;
+  for (int i = 0; i < 3; ++i) {
+    const double lim = p.torque_max_nm[i];
+    if (std::fabs(st_.torque[i]) <= lim) continue;
+    st_.saturated = true;
+    if (sw[i] * st_.s_r[i] > 0.0) {
+      st_.sigma[i] -= sw[i] * dt;
+      st_.s_r[i] = st_.s_q[i] + p.gamma[i] * st_.sigma[i];
+      st_.torque[i] = -p.kd[i] * st_.s_r[i];
+    }
+    st_.torque[i] = std::clamp(st_.torque[i], -lim, lim);
+  }
   return st_.torque;
 }
 

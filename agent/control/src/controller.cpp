@@ -59,6 +59,8 @@ core::Command Controller::update(double t, double dt, const core::VehicleState& 
   } else {
     cmd.thrust_n = std::max(0.0, u_used.dot(measured.q_wb * Eigen::Vector3d::UnitZ()));
   }
+  // Safety envelope: T in [0, u_max_n] whatever the filter's overshoot.
+  cmd.thrust_n = std::clamp(cmd.thrust_n, 0.0, p.position.u_max_n);
   cmd.torque_b = tau;
 
   diag_.u = u;
@@ -80,6 +82,9 @@ core::Command Controller::update(double t, double dt, const core::VehicleState& 
   diag_.position_in_tbg = pos_.state().in_tbg;
   diag_.attitude_s_d_zero = att_.state().s_d_zero;
   diag_.position_s_d_zero = pos_.state().s_d_zero;
+  diag_.thrust_saturated = pos_.state().saturated;
+  diag_.torque_saturated = att_.state().saturated;
+  diag_.saturated = diag_.thrust_saturated || diag_.torque_saturated;
   return cmd;
 }
 

@@ -18,7 +18,10 @@ ControllerParams catch_gains() {
   p.position.k = 10.0;                                  // [1/s]
   p.position.switching = Switching::kSaturation;
   p.position.phi = 0.5;                                 // [m/s]
-  p.position.tbg_delta = 1e-3;                          // z(t_b)/z(t0) = 4.9e-4
+  // z(t_b)/z(t0) = (delta/(1+delta))^(1+eps) = 4.0e-5: from 2-3 m the TBG
+  // itself leaves ~0.1 mm, below the noise floor. Peak rho(t) is 15.8 1/s
+  // over the 5 s window (26 1/s over 3 s), at 97 % of the window.
+  p.position.tbg_delta = 1e-4;
   p.position.tbg_epsilon = 0.1;
   // Attitude (4)-(23): q_e bandwidth ~alpha/2 = 25 rad/s, 3-5x the position
   // loop; Kd / J ~ 130 1/s (dt Kd / J = 0.13 at 1 kHz).
@@ -31,8 +34,12 @@ ControllerParams catch_gains() {
   p.attitude.tbg_s = 0.5;                               // [s]
   p.attitude.tbg_delta = 1e-3;
   p.attitude.tbg_epsilon = 0.1;
-  // u filter: 10 Hz rejects the 1 mm / 5 mm/s sensor noise that Kd passes into u.
-  p.u_filter_hz = 10.0;
+  // u filter: the position loop crosses over near Kd/m (30 rad/s at 0.5 kg,
+  // 43 rad/s at 0.35 kg); the filter's phase lag there, added to the
+  // attitude loop's, must leave margin on the lightest airframe: at 10 Hz
+  // (65 deg of lag at 43 rad/s) every 0.35 kg vehicle diverged, at 20 Hz
+  // (35 deg) none does. 20 Hz still rejects the 1 mm / 5 mm/s noise.
+  p.u_filter_hz = 20.0;
   p.u_filter_zeta = 0.8;
   p.direction_from_filtered_u = true;
   p.desired.tilt_rate_max = 20.0;
@@ -54,6 +61,7 @@ ControllerParams aggressive_gains() {
   p.attitude.alpha = 100.0;
   p.attitude.gamma = Eigen::Vector3d(30.0, 30.0, 30.0);
   p.attitude.phi = 1.0;
+  p.position.tbg_delta = 1e-3;  // the loops' figures are tuned on it
   p.u_filter_hz = 20.0;
   // Full tilt rate / feed-forward only from 3 N (the smallest |u| of the
   // loops, at the top, is m (17.6 - 9.81) = 3.9 N): keeps the stiffer

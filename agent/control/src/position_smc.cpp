@@ -55,8 +55,21 @@ Eigen::Vector3d PositionSmc::update(double t, double dt, const Eigen::Vector3d& 
   st_.s_q = st_.s - st_.s_d;                           // (47)
   st_.sw = switching(p.switching, st_.s_q, p.phi);     // (46)
   st_.sigma += st_.sw * dt;
-  const Eigen::Vector3d s_r = st_.s_q + p.gamma.cwiseProduct(st_.sigma);  // (50)
+  Eigen::Vector3d s_r = st_.s_q + p.gamma.cwiseProduct(st_.sigma);  // (50)
   st_.u = -p.kd.cwiseProduct(s_r);  // (51) in ENU: u = -K_d S_r
+  // Safety envelope (see u_max_n): undo this step's integration on the axes
+  // where it pushed S_r outward, then cap |u| keeping its direction.
+  const double un = st_.u.norm();
+  st_.saturated = un > p.u_max_n;
+  if (st_.saturated) {
+    for (int i = 0; i < 3; ++i) {
+      if (st_.sw[i] * s_r[i] > 0.0) st_.sigma[i] -= st_.sw[i] * dt;
+    }
+    s_r = st_.s_q + p.gamma.cwiseProduct(st_.sigma);
+    st_.u = -p.kd.cwiseProduct(s_r);
+    const double n2 = st_.u.norm();
+    if (n2 > p.u_max_n) st_.u *= p.u_max_n / n2;
+  }
   return st_.u;
 }
 

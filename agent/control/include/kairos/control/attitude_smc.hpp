@@ -55,6 +55,13 @@ struct AttitudeSmcParams {
   /// Documentation only: the literal world-frame error q_e = q (x) q_d*,
   /// w_e = w - w_d of (9)-(11). Unstable beyond ~90 deg; never use in flight.
   bool literal_world_frame_error = false;
+  /// Safety envelope (DEPARTURE, not in the paper): largest |tau_i| per body
+  /// axis [N m], > 0, range ~0.1-2 N m for 0.3-2 kg airframes. Default 1 N m
+  /// (the torque limit of dynamics::AirframeParams; the 0.5 kg catch needs
+  /// < 0.3 N m except in the first steps of a TBG window). A saturated axis
+  /// is clamped and its sigma (13) is not advanced that step when the
+  /// increment drives |S_r| outward (conditional-integration anti-windup).
+  Eigen::Vector3d torque_max_nm = Eigen::Vector3d(10.0, 10.0, 10.0);
 };
 
 /// Per-step internals, for diagnostics and tests.
@@ -70,6 +77,7 @@ struct AttitudeSmcState {
   double alpha = 0.0;        ///< the alpha used this step (2 rho(t) in the TBG)
   bool in_tbg = false;
   bool s_d_zero = false;     ///< S_d latched to 0 (practical zero reached)
+  bool saturated = false;    ///< some axis of tau was clamped to torque_max_nm
 };
 
 class AttitudeSmc {

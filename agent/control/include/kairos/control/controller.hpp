@@ -44,7 +44,7 @@ struct ControllerParams {
   UDotSource u_dot_source = UDotSource::kFilteredDerivative;
   ThrustMode thrust_mode = ThrustMode::kNorm;
   /// 2nd-order filter of u [Hz] (> 0, well below 1/(2 pi dt)) and damping [-].
-  double u_filter_hz = 10.0;
+  double u_filter_hz = 20.0;
   double u_filter_zeta = 0.8;
   /// Build T_d and q_d from the filtered u (true) or the raw u (false).
   /// Filtering rejects the position/velocity noise that K_d passes straight
@@ -72,6 +72,9 @@ struct ControllerDiagnostics {
   bool position_in_tbg = false;
   bool attitude_s_d_zero = false;
   bool position_s_d_zero = false;
+  bool thrust_saturated = false;  ///< |u| capped (PositionSmcParams::u_max_n)
+  bool torque_saturated = false;  ///< some torque axis clamped (AttitudeSmcParams::torque_max_nm)
+  bool saturated = false;         ///< either: the command is at the safety envelope
 };
 
 class Controller {

@@ -50,11 +50,19 @@ struct PositionSmcParams {
   Switching switching = Switching::kSaturation;
   double phi = 0.5;
   /// Position TBG delta, eps of (63) [-] (rho0 = 1 + eps).
-  double tbg_delta = 1e-3;
+  double tbg_delta = 1e-4;
   double tbg_epsilon = 0.1;
   /// Practical zero of S_d (20) [m/s]: eps_ref = 20 m/s (span of a +-10 m/s
   /// velocity estimate) over b = 16 bits: 3.05e-4 m/s.
   double zero_p = 20.0 / 65536.0;
+  /// Safety envelope (DEPARTURE, not in the paper): largest |u| [N] the loop
+  /// commands, > 0, range ~1.5-4x the hover thrust m g of the airframe.
+  /// Default 20 N: 4x the hover thrust of the nominal 0.5 kg vehicle (the
+  /// thrust limit of dynamics::AirframeParams). Above it u is scaled onto the
+  /// sphere |u| = u_max_n and the sliding integral sigma (46) is not advanced
+  /// on the axes where that step's increment drives |S_r| outward
+  /// (conditional-integration anti-windup).
+  double u_max_n = 20.0;
 };
 
 struct PositionSmcState {
@@ -67,6 +75,7 @@ struct PositionSmcState {
   Eigen::Vector3d sw = Eigen::Vector3d::Zero();     ///< sw(S_q) of this step (= sigma')
   Eigen::Vector3d u = Eigen::Vector3d::Zero();      ///< u (51) [N]
   double rho = 0.0;   ///< rho(t) this step (0 outside the TBG)
+  bool saturated = false;  ///< |u| was capped to u_max_n this step
   bool in_tbg = false;
   bool s_d_zero = false;
   std::uint32_t phase = 0;
