@@ -6,7 +6,8 @@
 //
 // KAIROS_ENVELOPE_CASES=N (environment) adds N seeded random cases (random
 // initial condition and random plant) to the Sweep test and prints every
-// case: the investigation harness of issue #12.
+// case: the investigation harness of issue #12 (KAIROS_ENVELOPE_GAINS: see
+// sweep_gains()).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -171,6 +172,7 @@ control::ControllerParams sweep_gains() {
     else if (k == "atbg") g.attitude.tbg_s = v;
     else if (k == "uhz") g.u_filter_hz = v;
     else if (k == "tilt") g.desired.tilt_rate_max = v;
+    else if (k == "tmax") g.attitude.torque_max_nm.setConstant(v);
     else ADD_FAILURE() << "unknown gain " << k;
   }
   return g;

@@ -56,11 +56,14 @@ struct AttitudeSmcParams {
   /// w_e = w - w_d of (9)-(11). Unstable beyond ~90 deg; never use in flight.
   bool literal_world_frame_error = false;
   /// Safety envelope (DEPARTURE, not in the paper): largest |tau_i| per body
-  /// axis [N m], > 0, range ~0.1-2 N m for 0.3-2 kg airframes. Default 1 N m
-  /// (the torque limit of dynamics::AirframeParams; the 0.5 kg catch needs
-  /// < 0.3 N m except in the first steps of a TBG window). A saturated axis
-  /// is clamped and its sigma (13) is not advanced that step when the
-  /// increment drives |S_r| outward (conditional-integration anti-windup).
+  /// axis [N m], > 0, range 0.1-20 N m. Default 10 N m: a bound that stops a
+  /// diverging loop, not the rotor limit. The catch on 0.35-0.65 kg
+  /// airframes peaks at 4-9.5 N m for a few ms (take-off and phase starts,
+  /// where the TBG raises alpha); clamping those at a physical 1 N m loses
+  /// most of the envelope, so a physical limit needs gentler transients
+  /// first. A saturated axis is clamped and its sigma (13) is not advanced
+  /// that step when the increment drives |S_r| outward (conditional-
+  /// integration anti-windup).
   Eigen::Vector3d torque_max_nm = Eigen::Vector3d(10.0, 10.0, 10.0);
 };
 
