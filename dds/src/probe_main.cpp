@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cinttypes>
+#include <cstdlib>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -16,6 +17,7 @@
 
 #include "kairos/dds/dds.hpp"
 #include "kairos/dds/pattern.hpp"
+#include "kairos/dds/topics.hpp"
 
 namespace kd = kairos::dds;
 using namespace std::chrono_literals;
@@ -65,6 +67,8 @@ struct Args {
   bool expect_all = false;
   bool handshake = false;
   bool prime = false;
+  std::uint32_t vehicle = 0;
+  std::string thrust = "nan";
 };
 
 // --prime: indices of the samples that open the reliable session, above every
@@ -220,6 +224,46 @@ template <class T> int run_reader(kd::Participant& p, const Args& a, kd::QosProf
   return kTimeout;
 }
 
+// --role intruder: a participant unrelated to the run that answers every
+// state of vehicle --vehicle on its command topic with thrust --thrust (the
+// system tests' foreign writer). Ends 3 s after the last state (the run is
+// over); exit 4 when no state came within --timeout-ms.
+int run_intruder(kd::Participant& p, const Args& a) {
+  char* end = nullptr;
+  const double thrust = std::strtod(a.thrust.c_str(), &end);
+  if (end == a.thrust.c_str() || *end != '\0') {
+    std::fprintf(stderr, "kairos-dds-probe: --thrust '%s' is not a number (e.g. 0, 1e4, nan)\n", a.thrust.c_str());
+    return kUsage;
+  }
+  auto states = kd::topics::vehicle_state(a.vehicle).reader(p);
+  auto commands = kd::topics::vehicle_command(a.vehicle).writer(p);
+  const std::int64_t t0 = kd::monotonic_ns();
+  std::int64_t last = 0;
+  std::uint64_t answered = 0;
+  while (!g_stop) {
+    const std::int64_t now = kd::monotonic_ns();
+    if (answered == 0 && now - t0 > static_cast<std::int64_t>(a.timeout_ms) * 1'000'000) {
+      std::fprintf(stderr, "kairos-dds-probe: intruder: no state of vehicle %u within %d ms\n", a.vehicle, a.timeout_ms);
+      return kTimeout;
+    }
+    if (answered > 0 && now - last > 3'000'000'000) break;
+    if (!states.wait_for_data(20ms)) continue;
+    while (auto st = states.take_one()) {
+      kd::msg::Command c{};
+      c.id = a.vehicle;
+      c.step = st->step;
+      c.thrust_n = thrust;
+      c.state_stamp_ns = st->stamp_ns;
+      c.stamp_ns = kd::monotonic_ns();
+      commands.write(c);
+      ++answered;
+      last = kd::monotonic_ns();
+    }
+  }
+  std::printf("intruder: answered %" PRIu64 " states of vehicle %u with thrust %g\n", answered, a.vehicle, thrust);
+  return kOk;
+}
+
 int run_alive(kd::Participant& p, const Args& a) {
   auto w = p.create_writer<kd::msg::AgentStatus>(a.topic, kd::QosProfile::Status);
   w.write(kd::pattern::make<kd::msg::AgentStatus>(0));
@@ -295,7 +339,10 @@ int main(int argc, char** argv) {
   CLI::App app{"kairos-dds-probe: DDS writer/reader test helper (exit 0 ok, 2 middleware, 3 usage, 4 timeout, 5 mismatch)"};
   app.add_option("--dds", a.dds, "DDS vendor: cyclone|fastdds (default: env KAIROS_DDS, else cyclone)");
   app.add_option("--domain", a.domain, "DDS domain id 0..232");
-  app.add_option("--role", a.role, "writer|reader|alive|discover")->check(CLI::IsMember({"writer", "reader", "alive", "discover"}));
+  app.add_option("--role", a.role, "writer|reader|alive|discover|intruder")
+      ->check(CLI::IsMember({"writer", "reader", "alive", "discover", "intruder"}));
+  app.add_option("--vehicle", a.vehicle, "intruder: the vehicle whose states it answers (default 0)");
+  app.add_option("--thrust", a.thrust, "intruder: the thrust it answers with [N] (default nan)");
   app.add_option("--type", a.type, "state|command|plan|swarm|status")->check(CLI::IsMember({"state", "command", "plan", "swarm", "status"}));
   app.add_option("--count", a.count, "samples written / index of the last sample expected + 1")->check(CLI::PositiveNumber);
   app.add_option("--timeout-ms", a.timeout_ms, "overall bound of every wait [ms]")->check(CLI::PositiveNumber);
@@ -339,6 +386,7 @@ int main(int argc, char** argv) {
       if (a.qos == kd::to_string(c)) q = c;
     auto p = kd::make_participant(v, a.domain, {"kairos-dds-probe"});
     if (a.role == "alive") return run_alive(*p, a);
+    if (a.role == "intruder") return run_intruder(*p, a);
     if (a.role == "discover") return run_discover(*p, a, q);
     switch (t) {
       case kd::TopicType::VehicleState: return dispatch_rw<kd::msg::VehicleState>(*p, a, q);

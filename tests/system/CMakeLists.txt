@@ -8,13 +8,14 @@ endif()
 add_executable(test_system_distributed test_distributed.cpp)
 target_link_libraries(test_system_distributed PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(test_system_distributed PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-kairos_reserve_domains(_system_domains 8)
+kairos_reserve_domains(_system_domains 11)
 target_compile_definitions(test_system_distributed PRIVATE
   KAIROS_TEST_DOMAIN_BASE=${_system_domains}
   KAIROS_SIM_BIN="$<TARGET_FILE:kairos-sim>"
   KAIROS_AGENT_BIN="$<TARGET_FILE:kairos-agent>"
   KAIROS_PLANNER_BIN="$<TARGET_FILE:kairos-planner>"
   KAIROS_BIN="$<TARGET_FILE:kairos>"
+  KAIROS_PROBE_BIN="$<TARGET_FILE:kairos-dds-probe>"
   KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 if(TARGET kairos_dds_fastdds)
   target_compile_definitions(test_system_distributed PRIVATE KAIROS_TEST_FASTDDS=1)
@@ -22,7 +23,7 @@ endif()
 if(TARGET kairos_dds_cyclone)
   target_compile_definitions(test_system_distributed PRIVATE KAIROS_TEST_CYCLONE=1)
 endif()
-add_dependencies(test_system_distributed kairos-sim kairos-agent kairos-planner kairos)
+add_dependencies(test_system_distributed kairos-sim kairos-agent kairos-planner kairos kairos-dds-probe)
 kairos_warnings(test_system_distributed)
 gtest_discover_tests(test_system_distributed TEST_FILTER "-SystemRealtime.*" PROPERTIES LABELS system TIMEOUT 180)
 # retry: a real-time run meets its criteria only when the scheduler gives the

@@ -1,7 +1,7 @@
 // The distributed run, process by process (not via the launcher): kairos-sim +
 // kairos-planner + 2 kairos-agent on catch.yaml. Lockstep must reproduce the
 // in-process trajectory.csv byte for byte, on every vendor and across vendors.
-// Each test uses its own DDS domain, KAIROS_TEST_DOMAIN_BASE + 0..7 (reserved
+// Each test uses its own DDS domain, KAIROS_TEST_DOMAIN_BASE + 0..10 (reserved
 // for this binary by tests/system/CMakeLists.txt), so that ctest may run them in parallel.
 #include <gtest/gtest.h>
 
@@ -23,11 +23,11 @@ namespace {
 
 const std::string kCatch = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
 constexpr auto kTimeout = std::chrono::seconds(120);
-// The domain of test number `offset` (0..7, one per test).
+// The domain of test number `offset` (0..10, one per test).
 int domain(int offset) { return KAIROS_TEST_DOMAIN_BASE + offset; }
 
 struct RunResult {
-  ProcessResult sim, planner;
+  ProcessResult sim, planner, intruder;
   std::vector<ProcessResult> agents;
   std::string dir;
 };
@@ -39,6 +39,7 @@ struct RunSpec {
   std::vector<std::string> agent_dds{"cyclone", "cyclone"};
   std::vector<std::vector<std::string>> agent_extra{{}, {}};  // e.g. {"--fault=nan-at-step:5"}
   std::vector<std::string> sim_extra;
+  std::string intruder_thrust;  // non-empty: a foreign process answers vehicle 0's states with this thrust
 };
 
 // Starts every process at once (one thread each; run_process bounds each one).
@@ -62,6 +63,12 @@ RunResult run_distributed(const RunSpec& spec) {
     if (i < spec.agent_extra.size()) a.insert(a.end(), spec.agent_extra[i].begin(), spec.agent_extra[i].end());
     threads.emplace_back([&r, i, a] { r.agents[i] = run_process(a, kTimeout); });
   }
+  if (!spec.intruder_thrust.empty())
+    threads.emplace_back([&] {
+      r.intruder = run_process({KAIROS_PROBE_BIN, "--role", "intruder", "--dds", spec.sim_dds, "--domain", dom, "--vehicle",
+                                "0", "--thrust", spec.intruder_thrust, "--timeout-ms", "90000"},
+                               kTimeout);
+    });
   for (auto& t : threads) t.join();
   return r;
 }
@@ -69,6 +76,7 @@ RunResult run_distributed(const RunSpec& spec) {
 std::string describe(const RunResult& r) {
   std::string s = "--- sim (" + std::to_string(r.sim.exit_code) + ")\n" + r.sim.output + "--- planner (" +
                   std::to_string(r.planner.exit_code) + ")\n" + r.planner.output;
+  if (!r.intruder.output.empty()) s += "--- intruder (" + std::to_string(r.intruder.exit_code) + ")\n" + r.intruder.output;
   for (std::size_t i = 0; i < r.agents.size(); ++i)
     s += "--- agent " + std::to_string(i) + " (" + std::to_string(r.agents[i].exit_code) + ")\n" + r.agents[i].output;
   return s;
@@ -120,6 +128,35 @@ void expect_lockstep_identical(const RunSpec& spec) {
 
 }  // namespace
 
+// Issue 13: a process unrelated to the run answers every state of vehicle 0
+// on its command topic. The sim takes vehicle 0's commands from its agent's
+// participant only (pinned at the ready handshake): the intruder's samples are
+// counted and ignored, the trajectory is the in-process one byte for byte.
+static void expect_intruder_ignored(const std::string& name, int dom, const std::string& thrust,
+                                    const std::string& vendor = "cyclone") {
+  RunSpec s;
+  s.name = name;
+  s.domain = dom;
+  s.intruder_thrust = thrust;
+  s.sim_dds = s.planner_dds = vendor;
+  s.agent_dds = {vendor, vendor};
+  const RunResult r = run_distributed(s);
+  ASSERT_FALSE(r.sim.timed_out) << describe(r);
+  EXPECT_EQ(r.sim.exit_code, 0) << describe(r);
+  EXPECT_EQ(r.intruder.exit_code, 0) << describe(r);
+  EXPECT_NE(r.sim.output.find("not its agent"), std::string::npos) << describe(r);
+  const auto m = read_json(r.dir + "/metrics.json");
+  ASSERT_TRUE(m.is_object()) << describe(r);
+  const auto& v0 = m["vehicles"][0];
+  EXPECT_GT(v0["foreign_commands"].get<int>(), 0) << m.dump(2);
+  EXPECT_EQ(v0["rejected_commands"], 0) << m.dump(2);  // foreign samples are not the agent's rejected ones
+  EXPECT_EQ(v0["lost"], false) << m.dump(2);
+  EXPECT_LE(v0["arrival_error_m"].get<double>(), 0.005) << v0.dump();
+  EXPECT_EQ(m["vehicles"][1]["foreign_commands"], 0);
+  const std::string csv = read_file(r.dir + "/trajectory.csv");
+  EXPECT_TRUE(csv == reference_csv()) << "trajectory.csv with the intruder differs from the in-process run";
+}
+
 #ifdef KAIROS_TEST_CYCLONE
 TEST(SystemLockstep, CatchOverCycloneEqualsInProcess) {
   RunSpec s;
@@ -128,20 +165,33 @@ TEST(SystemLockstep, CatchOverCycloneEqualsInProcess) {
   expect_lockstep_identical(s);
 }
 
-// An agent that sends one NaN thrust: never integrated, counted, the run succeeds.
+// An agent that sends a NaN thrust at step 2500 and repeats that answer to
+// every re-send of state 2500 (the agent answers a state once and repeats its
+// cached command): the NaN never answers the step, so vehicle 1 gets no valid
+// command for step 2500 and is lost after the step timeout, named as an agent
+// that sends invalid commands (not as hung), motors stopped; vehicle 0 flies on.
 TEST(SystemFaults, NanCommandIsRejectedAndCounted) {
   RunSpec s;
   s.name = "fault-nan";
   s.domain = domain(3);
-  s.agent_extra = {{}, {"--fault=nan-at-step:2500"}};
+  s.agent_extra = {{}, {"--fault=nan-at-step:2500", "--idle-timeout-s", "2"}};
+  s.sim_extra = {"--step-timeout-ms", "500"};
   const RunResult r = run_distributed(s);
   EXPECT_NE(r.sim.output.find("non-finite"), std::string::npos) << describe(r);
+  EXPECT_EQ(r.sim.exit_code, 1) << describe(r);
   const auto m = read_json(r.dir + "/metrics.json");
   ASSERT_TRUE(m.is_object()) << describe(r);
-  EXPECT_EQ(m["vehicles"][1]["rejected_commands"], 1) << m.dump(2);
-  EXPECT_EQ(m["vehicles"][0]["rejected_commands"], 0);
-  EXPECT_EQ(m["vehicles"][1]["lost"], false);
-  EXPECT_EQ(r.agents[1].exit_code, 0) << describe(r);
+  const auto& v1 = m["vehicles"][1];
+  // The NaN and each repeat of it (one per 100 ms re-send, until the 500 ms timeout).
+  EXPECT_GE(v1["rejected_commands"].get<int>(), 1) << m.dump(2);
+  EXPECT_EQ(v1["lost"], true) << m.dump(2);
+  EXPECT_EQ(v1["lost_reason"].get<std::string>().rfind("agent sends invalid commands", 0), 0u) << m.dump(2);
+  EXPECT_NEAR(v1["lost_at_s"].get<double>(), 2.5, 1e-9);
+  const auto& v0 = m["vehicles"][0];
+  EXPECT_EQ(v0["rejected_commands"], 0);
+  EXPECT_EQ(v0["lost"], false);
+  EXPECT_LE(v0["arrival_error_m"].get<double>(), 0.005);
+  EXPECT_EQ(r.agents[0].exit_code, 0) << describe(r);
 }
 
 // An agent that dies mid-flight: the sim names it (liveliness), stops its
@@ -212,6 +262,9 @@ TEST(SystemRealtime, CatchAtTwiceRealTime) {
   }
 }
 
+TEST(SystemIntegrity, ForeignNanWriterIsIgnored) { expect_intruder_ignored("intruder-nan", domain(8), "nan"); }
+TEST(SystemIntegrity, ForeignHugeThrustWriterIsIgnored) { expect_intruder_ignored("intruder-1e4", domain(9), "1e4"); }
+
 TEST(SystemUsage, AgentIdOutsideThePlan) {
   RunSpec s;
   s.name = "bad-id";
@@ -230,6 +283,11 @@ TEST(SystemUsage, AgentIdOutsideThePlan) {
 #endif
 
 #ifdef KAIROS_TEST_FASTDDS
+// The same over Fast DDS (its writer GUIDs come from SampleInfo::sample_identity).
+TEST(SystemIntegrity, ForeignNanWriterIsIgnoredOverFastDds) {
+  expect_intruder_ignored("intruder-nan-fastdds", domain(10), "nan", "fastdds");
+}
+
 TEST(SystemLockstep, CatchOverFastDdsEqualsInProcess) {
   RunSpec s;
   s.name = "lockstep-fastdds";

@@ -256,7 +256,7 @@ class CycloneReader final : public backend::ReaderImpl {
     if (rd_.h > 0) dds_delete(rd_.h);
     rd_.h = 0;
   }
-  bool take_one(void* sample) override {
+  bool take_one(void* sample, SampleInfo* out) override {
     AnySample c;
     void* buf = &c;
     dds_sample_info_t info;
@@ -266,9 +266,24 @@ class CycloneReader final : public backend::ReaderImpl {
       if (n == 0) return false;
       if (info.valid_data) {
         ops_.from(&c, sample);
+        if (out != nullptr) *out = writer_of(info.publication_handle);
         return true;
       }
     }
+  }
+  // The sample info has the writer's local instance handle only; its GUID
+  // is in the matched publication's built-in data, looked up once per writer.
+  SampleInfo writer_of(dds_instance_handle_t h) {
+    std::lock_guard<std::mutex> lock(guid_mu_);
+    auto it = guids_.find(h);
+    if (it != guids_.end()) return it->second;
+    SampleInfo si;
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(rd_.h, h);
+    if (ep == nullptr) return si;  // not known (yet): not cached, asked again on the next sample
+    std::memcpy(si.writer_guid.data(), ep->key.v, 16);
+    dds_builtintopic_free_endpoint(ep);
+    guids_.emplace(h, si);
+    return si;
   }
   bool wait_for_data(std::chrono::nanoseconds timeout) override {
     const dds_return_t n = dds_waitset_wait(ws_.h, nullptr, 0, to_dds(timeout));
@@ -301,6 +316,8 @@ class CycloneReader final : public backend::ReaderImpl {
   Entity rd_;
   Entity ws_;
   Entity cond_;
+  std::mutex guid_mu_;
+  std::map<dds_instance_handle_t, SampleInfo> guids_;  // writer handle -> GUID
 };
 
 // ---- participant --------------------------------------------------------

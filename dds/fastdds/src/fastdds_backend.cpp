@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstdint>
 #include <condition_variable>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -289,12 +290,17 @@ class FastReader final : public backend::ReaderImpl {
   FastReader(const FastReader&) = delete;
   FastReader& operator=(const FastReader&) = delete;
 
-  bool take_one(void* sample) override {
+  bool take_one(void* sample, SampleInfo* out) override {
     std::lock_guard<std::mutex> lock(mutex_);
     fd::SampleInfo info;
     while (reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) {
         C::from_gen(scratch_, *static_cast<Plain*>(sample));
+        if (out != nullptr) {
+          const auto& g = info.sample_identity.writer_guid();
+          std::memcpy(out->writer_guid.data(), g.guidPrefix.value, 12);
+          std::memcpy(out->writer_guid.data() + 12, g.entityId.value, 4);
+        }
         return true;
       }
     }

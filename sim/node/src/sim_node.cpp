@@ -39,13 +39,15 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop)
       step_timeout_ns_(static_cast<std::int64_t>(o_.step_timeout_ms) * 1'000'000),
       initial_(scenario::initial_states(o_.scenario, n_, o_.seed)),
       world_(std::make_unique<world::World>(scenario::world_config(o_.scenario, initial_, o_.seed))),
-      transport_(o_.vendor, o_.domain, n_, o_.scenario.dt_s),
+      transport_(o_.vendor, o_.domain, n_, o_.scenario.dt_s, envelope_for(o_.scenario.airframe)),
       detector_(n_, loss_policy(o_.step_timeout_ms)),
       stats_(n_, !o_.latency_out.empty(), static_cast<std::size_t>(steps_ + 1) * n_),
       commands_(n_),
       truth_(n_),
       last_used_(n_, ~0ull),
-      nonfinite_logged_(n_, 0),
+      envelope_(envelope_for(o_.scenario.airframe)),
+      rejected_logged_(n_, 0),
+      foreign_logged_(n_, 0),
       loss_(n_) {}
 
 void SimNode::publish_states(std::uint64_t k, const std::vector<char>& to) {
@@ -57,6 +59,21 @@ void SimNode::detect_locked(std::uint64_t k, std::int64_t now_ns) {
     const CommandSlot& sl = transport_.slot(i);
     if (sl.has) detector_.answer(i, sl.cmd.step, sl.recv_ns);
     if (transport_.done(i)) detector_.done(i);
+    if (sl.rejected > 0 && !rejected_logged_[i]) {
+      rejected_logged_[i] = 1;
+      std::fprintf(stderr,
+                   "kairos-sim: [%.3f s] vehicle %zu: its agent sent a non-finite or out-of-envelope command (|thrust| > "
+                   "%g N or |torque| > %g N m); rejected, never integrated, the step waits for a valid one (counted in "
+                   "rejected_commands)\n",
+                   node::uptime_s(), i, envelope_.thrust_bound_n, envelope_.torque_bound_nm);
+    }
+    if (sl.foreign > 0 && !foreign_logged_[i]) {
+      foreign_logged_[i] = 1;
+      std::fprintf(stderr,
+                   "kairos-sim: [%.3f s] vehicle %zu: commands from a writer that is not its agent (another participant "
+                   "on domain %d); ignored (counted in foreign_commands)\n",
+                   node::uptime_s(), i, o_.domain);
+    }
   }
   static_assert(Transport::kNever == loss::LossDetector::kNever, "one 'never' on both sides");
   detector_.liveliness(transport_.alive_writers(), transport_.last_loss_ns());
@@ -64,8 +81,14 @@ void SimNode::detect_locked(std::uint64_t k, std::int64_t now_ns) {
     VehicleLoss& v = loss_[l.vehicle];
     world_->stop_motors(l.vehicle);
     v.lost = true;
-    v.reason = l.cause == loss::Cause::kDied ? "agent process died (liveliness lost)"
-                                             : "no command for " + std::to_string(o_.step_timeout_ms) + " ms (agent hung)";
+    const CommandSlot& sl = transport_.slot(l.vehicle);
+    if (l.cause == loss::Cause::kDied)
+      v.reason = "agent process died (liveliness lost)";
+    else if (sl.rejected_since_answer)  // it does answer, but nothing it sends can be integrated
+      v.reason = "agent sends invalid commands (non-finite or out of envelope; no valid one for " +
+                 std::to_string(o_.step_timeout_ms) + " ms)";
+    else
+      v.reason = "no command for " + std::to_string(o_.step_timeout_ms) + " ms (agent hung)";
     v.lost_at_s = static_cast<double>(k) * o_.scenario.dt_s;
     std::fprintf(stderr,
                  "kairos-sim: [%.3f s] vehicle %zu LOST at t = %.3f s (step %llu): %s; motors stopped, the run goes on\n",
@@ -97,7 +120,6 @@ void SimNode::collect_locked(std::uint64_t k) {
 
 void SimNode::advance(std::uint64_t k) {
   for (std::size_t i = 0; i < n_; ++i) truth_[i] = world_->truth(i);
-  check_nonfinite(k);
   measured_k_ = world_->measured();  // recorded after state k+1 is out
   if (k < steps_) {
     world_->step(commands_);
@@ -108,17 +130,6 @@ void SimNode::advance(std::uint64_t k) {
   }
   if (k % 20 == 0 || k == k_tb_ || k == steps_) transport_.publish_swarm(k, truth_, detector_.live_flags());
   recorder_->record(k, truth_, measured_k_, commands_);
-}
-
-void SimNode::check_nonfinite(std::uint64_t k) {
-  for (std::size_t i = 0; i < n_; ++i) {
-    if (nonfinite_logged_[i] || core::is_finite(commands_[i])) continue;
-    nonfinite_logged_[i] = 1;
-    std::fprintf(stderr,
-                 "kairos-sim: vehicle %zu sent a non-finite command at step %llu (thrust %g); it is not integrated, the "
-                 "last valid command is held (counted in rejected_commands)\n",
-                 i, static_cast<unsigned long long>(k), commands_[i].thrust_n);
-  }
 }
 
 // Waits for every live vehicle's answer to step k: re-sends the state to the
@@ -251,9 +262,12 @@ int SimNode::run() {
 
   record::RunMetrics m = recorder_->finish();
   bool any_lost = false;
+  std::unique_lock<std::mutex> counts_lock(transport_.mutex());  // the listeners still count
   for (std::size_t i = 0; i < n_; ++i) {
     record::VehicleMetrics& v = m.vehicles[i];
-    v.rejected_commands = world_->counters(i).rejected_nonfinite;
+    // The sim rejects before the World (which would hold the last valid command): only valid commands reach it.
+    v.rejected_commands = transport_.slot(i).rejected;
+    v.foreign_commands = transport_.slot(i).foreign;
     v.late_commands = loss_[i].late;
     v.missing_commands = loss_[i].missing;
     v.lost = loss_[i].lost;
@@ -261,6 +275,7 @@ int SimNode::run() {
     v.lost_at_s = loss_[i].lost_at_s;
     any_lost = any_lost || v.lost;
   }
+  counts_lock.unlock();
   m.transport = stats_.summary(time_to_start_s, o_.mode == Mode::kRealtime, o_.rate);
   info.wall_s = wall_s;
   info.exit_reason = exit_reason;

@@ -71,7 +71,6 @@ class SimNode {
   /// applies the losses at now_ns (locked).
   void detect_locked(std::uint64_t k, std::int64_t now_ns);
   void publish_states(std::uint64_t k, const std::vector<char>& to);
-  void check_nonfinite(std::uint64_t k);
 
   SimOptions o_;
   const std::atomic<bool>& stop_;
@@ -92,7 +91,9 @@ class SimNode {
   std::vector<core::VehicleState> truth_;
   std::vector<core::VehicleState> measured_k_;  // step k's measurement, until recorded
   std::vector<std::uint64_t> last_used_;  // step of each vehicle's command last integrated
-  std::vector<char> nonfinite_logged_;
+  CommandEnvelope envelope_;
+  std::vector<char> rejected_logged_;  // the first rejected / foreign command of each vehicle is named on stderr
+  std::vector<char> foreign_logged_;
   std::vector<VehicleLoss> loss_;
 };
 

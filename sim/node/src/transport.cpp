@@ -33,8 +33,8 @@ const char* phase_name(std::uint8_t p) {
 }
 }  // namespace
 
-Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s)
-    : n_(vehicles), domain_(domain), dt_s_(dt_s), slots_(vehicles), agents_(vehicles), awaiting_(vehicles, 0) {
+Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope)
+    : n_(vehicles), domain_(domain), dt_s_(dt_s), envelope_(envelope), slots_(vehicles), agents_(vehicles), awaiting_(vehicles, 0) {
   dds::ParticipantOptions po;
   po.name = "kairos-sim";
   p_ = dds::make_participant(vendor, domain, po);
@@ -53,8 +53,10 @@ Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, doubl
       bool last_answer = false;
       {
         std::lock_guard<std::mutex> l(mu_);
-        while (auto c = cmd_r_[i].take_one()) {
-          if (offer(slots_[i], static_cast<std::uint32_t>(i), *c, dds::monotonic_ns()) != Offer::kAnswer) continue;
+        dds::SampleInfo from;
+        while (auto c = cmd_r_[i].take_one(from)) {
+          if (offer(slots_[i], static_cast<std::uint32_t>(i), *c, from, envelope_, dds::monotonic_ns()) != Offer::kAnswer)
+            continue;
           if (c->step == awaited_step_ && awaiting_[i]) {
             awaiting_[i] = 0;
             if (--awaiting_left_ == 0) last_answer = true;
@@ -66,9 +68,17 @@ Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, doubl
   }
   status_r_.on_data([this] {
     std::lock_guard<std::mutex> l(mu_);
-    while (auto st = status_r_.take_one()) {
+    dds::SampleInfo from;
+    while (auto st = status_r_.take_one(from)) {
       if (st->id >= n_) continue;
       AgentSeen& a = agents_[st->id];
+      // Pinned: another participant's status for this id (a second agent
+      // with the same id, or a foreign process) changes nothing.
+      if (a.writer.known() && !a.writer.same_participant(from)) continue;
+      if (!a.writer.known() && st->phase == msg::AgentStatus::kFlying && from.known()) {
+        a.writer = from;
+        slots_[st->id].agent = from;
+      }
       a.seen = true;
       a.phase = st->phase;
       a.note = st->note_str();
@@ -159,7 +169,7 @@ int Transport::start(const std::vector<core::VehicleState>& truth, double timeou
         if (a.seen && a.phase == msg::AgentStatus::kError) {
           failed.push_back(i);
           failed_notes += " [" + std::to_string(i) + ": " + a.note + "]";
-        } else if (!a.seen || a.phase < msg::AgentStatus::kFlying) {
+        } else if (!a.seen || a.phase < msg::AgentStatus::kFlying || !a.writer.known()) {
           not_ready.push_back(i);
         }
       }

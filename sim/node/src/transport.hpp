@@ -23,7 +23,8 @@ class Transport {
  public:
   static constexpr std::uint64_t kNoStep = ~0ull;
 
-  Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s);
+  /// Commands outside `envelope` are rejected (command_slot.hpp).
+  Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope);
   ~Transport();
   Transport(const Transport&) = delete;
   Transport& operator=(const Transport&) = delete;
@@ -45,6 +46,10 @@ class Transport {
   // --- guarded by mutex(): the listeners fill these ---
   std::mutex& mutex() { return mu_; }
   const CommandSlot& slot(std::size_t i) const { return slots_[i]; }
+  /// The agent of vehicle i: the participant whose Status writer first
+  /// reported id i flying (the ready handshake). From then on only that
+  /// participant's command writer answers vehicle i's steps and only its
+  /// status counts; other writers' samples are counted as foreign.
   /// The agent reported it is done.
   bool done(std::size_t i) const;
   int alive_writers() const { return alive_writers_; }
@@ -64,11 +69,13 @@ class Transport {
     bool seen = false;
     std::uint8_t phase = 0;
     std::string note;
+    dds::SampleInfo writer{};  ///< known once the agent reported flying: the pinned agent
   };
 
   std::size_t n_;
   int domain_;
   double dt_s_;
+  CommandEnvelope envelope_;
   std::unique_ptr<dds::Participant> p_;
   std::vector<dds::Writer<dds::msg::VehicleState>> state_w_;
   std::vector<dds::Reader<dds::msg::Command>> cmd_r_;

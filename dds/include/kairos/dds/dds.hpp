@@ -14,6 +14,7 @@
 // Errors: middleware failures throw kairos::dds::Error with a one-line message.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -109,6 +110,23 @@ struct LivelinessStatus {
   int not_alive_count_change = 0;
 };
 
+// Who wrote a sample: the writer's RTPS GUID (16 bytes, the same on both
+// vendors; the first 12 bytes, the GUID prefix, name the writer's participant).
+struct SampleInfo {
+  std::array<std::uint8_t, 16> writer_guid{};  ///< all zero: not known
+  bool known() const {
+    for (std::uint8_t b : writer_guid)
+      if (b) return true;
+    return false;
+  }
+  /// True when both writers belong to the same participant (equal GUID prefixes).
+  bool same_participant(const SampleInfo& o) const {
+    for (int i = 0; i < 12; ++i)
+      if (writer_guid[i] != o.writer_guid[i]) return false;
+    return known() && o.known();
+  }
+};
+
 namespace backend {
 
 // Untyped writer over a plain struct: `sample` points at the msg:: struct of
@@ -128,9 +146,10 @@ class WriterImpl {
 class ReaderImpl {
  public:
   virtual ~ReaderImpl() = default;
-  // Take one valid sample into *sample (a msg:: struct). Returns false when
-  // none is left. Samples without data (dispose/unregister) are consumed silently.
-  virtual bool take_one(void* sample) = 0;
+  // Take one valid sample into *sample (a msg:: struct) and, when info is not
+  // null, its writer into *info. Returns false when none is left. Samples
+  // without data (dispose/unregister) are consumed silently.
+  virtual bool take_one(void* sample, SampleInfo* info) = 0;
   // True when samples may be available (spurious true allowed), false on timeout.
   virtual bool wait_for_data(std::chrono::nanoseconds timeout) = 0;
   // Called on a middleware thread when data arrives; empty function removes it.
@@ -172,12 +191,18 @@ class Reader {
   std::size_t take(std::vector<T>& out) {
     std::size_t n = 0;
     T s;
-    while (impl_->take_one(&s)) { out.push_back(s); ++n; }
+    while (impl_->take_one(&s, nullptr)) { out.push_back(s); ++n; }
     return n;
   }
   std::optional<T> take_one() {
     T s;
-    if (impl_->take_one(&s)) return s;
+    if (impl_->take_one(&s, nullptr)) return s;
+    return std::nullopt;
+  }
+  // The same, with the sample's writer in info.
+  std::optional<T> take_one(SampleInfo& info) {
+    T s;
+    if (impl_->take_one(&s, &info)) return s;
     return std::nullopt;
   }
   bool wait_for_data(std::chrono::nanoseconds timeout) { return impl_->wait_for_data(timeout); }

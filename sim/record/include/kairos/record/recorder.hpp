@@ -41,6 +41,7 @@ struct VehicleMetrics {
   bool diverged = false;
   // Filled by the distributed sim (zero in process):
   std::uint64_t late_commands = 0, missing_commands = 0, rejected_commands = 0;
+  std::uint64_t foreign_commands = 0;  ///< distributed: command samples from a writer that is not the vehicle's agent
   bool lost = false;
   std::string lost_reason;
   double lost_at_s = -1.0;
