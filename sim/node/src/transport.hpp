@@ -46,10 +46,6 @@ class Transport {
   // --- guarded by mutex(): the listeners fill these ---
   std::mutex& mutex() { return mu_; }
   const CommandSlot& slot(std::size_t i) const { return slots_[i]; }
-  /// The agent of vehicle i: the participant whose Status writer first
-  /// reported id i flying (the ready handshake). From then on only that
-  /// participant's command writer answers vehicle i's steps and only its
-  /// status counts; other writers' samples are counted as foreign.
   /// The agent reported it is done.
   bool done(std::size_t i) const;
   int alive_writers() const { return alive_writers_; }
@@ -69,7 +65,11 @@ class Transport {
     bool seen = false;
     std::uint8_t phase = 0;
     std::string note;
-    dds::SampleInfo writer{};  ///< known once the agent reported flying: the pinned agent
+    /// The agent of this vehicle: the participant whose Status writer first
+    /// reported the id flying (the ready handshake; start() waits for it).
+    /// From then on only that participant's command writer answers the
+    /// vehicle's steps (slots_[i].agent) and only its status counts.
+    dds::SampleInfo writer{};
   };
 
   std::size_t n_;
