@@ -23,7 +23,8 @@ class Transport {
  public:
   static constexpr std::uint64_t kNoStep = ~0ull;
 
-  Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s);
+  /// Commands outside `envelope` are rejected (command_slot.hpp).
+  Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope);
   ~Transport();
   Transport(const Transport&) = delete;
   Transport& operator=(const Transport&) = delete;
@@ -64,11 +65,17 @@ class Transport {
     bool seen = false;
     std::uint8_t phase = 0;
     std::string note;
+    /// The agent of this vehicle: the participant whose Status writer first
+    /// reported the id flying (the ready handshake; start() waits for it).
+    /// From then on only that participant's command writer answers the
+    /// vehicle's steps (slots_[i].agent) and only its status counts.
+    dds::SampleInfo writer{};
   };
 
   std::size_t n_;
   int domain_;
   double dt_s_;
+  CommandEnvelope envelope_;
   std::unique_ptr<dds::Participant> p_;
   std::vector<dds::Writer<dds::msg::VehicleState>> state_w_;
   std::vector<dds::Reader<dds::msg::Command>> cmd_r_;
