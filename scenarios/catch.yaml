@@ -40,7 +40,7 @@ controller:            # model-free quaternion SMC + TBG (agent/control); no m, 
     k: 10.0            # k_bar of S_bar_d [1/s]
     switching: sat     # sat(x/phi) (sgn: the paper's, chatters with noise)
     phi: 0.5           # [m/s]
-    tbg_delta: 1.0e-4  # z(t_b)/z(t0) = (delta/(1+delta))^(1+eps) = 4e-5
+    tbg_delta: 1.0e-3  # z(t_b)/z(t0) = (delta/(1+delta))^(1+eps) = 5e-4
     tbg_epsilon: 0.1
   attitude:            # eqs (4)-(23)
     kd: 0.8            # K_d [N m s/rad]

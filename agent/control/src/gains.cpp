@@ -18,10 +18,11 @@ ControllerParams catch_gains() {
   p.position.k = 10.0;                                  // [1/s]
   p.position.switching = Switching::kSaturation;
   p.position.phi = 0.5;                                 // [m/s]
-  // z(t_b)/z(t0) = (delta/(1+delta))^(1+eps) = 4.0e-5: from 2-3 m the TBG
-  // itself leaves ~0.1 mm, below the noise floor. Peak rho(t) is 15.8 1/s
-  // over the 5 s window (26 1/s over 3 s), at 97 % of the window.
-  p.position.tbg_delta = 1e-4;
+  // z(t_b)/z(t0) = (delta/(1+delta))^(1+eps) = 5e-4: from 2-3 m the TBG
+  // itself leaves 1-1.5 mm. delta = 1e-4 (4e-5, ~0.1 mm) raises the peak
+  // rho(t) near t_b enough that the real-time catch with 1-10 steps of
+  // command age diverged (bench/FINDINGS.md, 2026-12-17).
+  p.position.tbg_delta = 1e-3;
   p.position.tbg_epsilon = 0.1;
   // Attitude (4)-(23): q_e bandwidth ~alpha/2 = 25 rad/s, 3-5x the position
   // loop; Kd / J ~ 130 1/s (dt Kd / J = 0.13 at 1 kHz).

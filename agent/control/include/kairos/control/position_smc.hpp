@@ -50,7 +50,7 @@ struct PositionSmcParams {
   Switching switching = Switching::kSaturation;
   double phi = 0.5;
   /// Position TBG delta, eps of (63) [-] (rho0 = 1 + eps).
-  double tbg_delta = 1e-4;
+  double tbg_delta = 1e-3;
   double tbg_epsilon = 0.1;
   /// Practical zero of S_d (20) [m/s]: eps_ref = 20 m/s (span of a +-10 m/s
   /// velocity estimate) over b = 16 bits: 3.05e-4 m/s.
