@@ -11,7 +11,11 @@ endif()
 set(_supp ${CMAKE_CURRENT_LIST_DIR})
 set(_env "")
 if(KAIROS_SANITIZE MATCHES "address")
-  string(APPEND _env "set(ENV{ASAN_OPTIONS} \"detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=0\")\n")
+  # new_delete_type_mismatch=0: libfastrtps 2.9 (Debian, uninstrumented) frees
+  # its StatisticsReaderImpl/StatisticsWriterImpl bases with a sized delete of
+  # the wrong size when a DataReader/DataWriter is destroyed; every frame of the
+  # report is inside libfastrtps. Other ASan checks stay on for that code too.
+  string(APPEND _env "set(ENV{ASAN_OPTIONS} \"detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=0:new_delete_type_mismatch=0\")\n")
   string(APPEND _env "set(ENV{LSAN_OPTIONS} \"suppressions=${_supp}/lsan.supp:print_suppressions=0\")\n")
 endif()
 if(KAIROS_SANITIZE MATCHES "undefined")
