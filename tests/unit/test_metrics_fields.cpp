@@ -12,19 +12,15 @@
 #include "kairos/core/quaternion.hpp"
 #include "kairos/record/recorder.hpp"
 
+#include "../support/plans.hpp"
+
 using namespace kairos;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180;
 
-plan::VehiclePlan hold_plan(std::uint32_t id, const Eigen::Vector3d& p, double t_b) {
-  plan::VehiclePlan vp;
-  vp.vehicle_id = id;
-  vp.contact_w = p;
-  vp.phases.push_back({0.0, t_b, plan::hold_at(p)});
-  return vp;
-}
+using test::hold_plan;
 
 // Drives a Recorder with per-step callbacks: state(i, k, t) and thrust(i, k).
 struct Drive {
