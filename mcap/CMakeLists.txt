@@ -1,5 +1,6 @@
 # kairos_mcap: streaming indexed MCAP writer (writer.hpp, crc32.hpp) and the
-# kairos message types as CDR channels with omgidl schemas (kairos_cdr.hpp).
+# kairos message types as CDR channels with omgidl schemas (kairos_cdr.hpp),
+# and the Foxglove 3-D and Plot channels (foxglove.hpp, foxglove_view.hpp).
 # No DDS, no threads; compression from Debian's liblz4-dev and libzstd-dev.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(KAIROS_LZ4 REQUIRED IMPORTED_TARGET GLOBAL liblz4)
@@ -16,6 +17,8 @@ add_library(kairos_mcap STATIC
   src/writer.cpp
   src/kairos_cdr.cpp
   src/kairos_recording.cpp
+  src/foxglove.cpp
+  src/foxglove_view.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/kairos_idl.cpp)
 target_include_directories(kairos_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kairos_mcap PUBLIC kairos_dds_api PRIVATE PkgConfig::KAIROS_LZ4 PkgConfig::KAIROS_ZSTD)

@@ -11,6 +11,7 @@
 
 #include "kairos/node/common.hpp"
 #include "kairos/node/exit_codes.hpp"
+#include "record_child.hpp"
 #include "supervisor.hpp"
 
 namespace kairos::launch {
@@ -85,10 +86,15 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
     if (!v.empty()) a.insert(a.end(), {"--dds", v});
     return a;
   };
+  // Bounded supervision: a lockstep run slower than 1/20 real time, or a
+  // real-time run 3x late, is a hung run.
+  const double budget = d.timeout_s > 0 ? d.timeout_s
+                                        : 120.0 + (d.mode == "realtime" ? 3.0 * s.duration_s / d.rate : 20.0 * s.duration_s);
   Supervisor sup;
-  std::size_t sim = SIZE_MAX, planner = SIZE_MAX;
+  std::size_t sim = SIZE_MAX, planner = SIZE_MAX, recorder = SIZE_MAX;
   std::vector<std::size_t> agents;
   try {
+    if (o.record) recorder = start_recorder(sup, {bin, d.dds, domain, o.out_dir, rs.agents, budget}, logs);
     if (!d.only_set || d.only_sim) {
       std::vector<std::string> a{bin + "/kairos-sim"};
       const auto c = common(vendor(d.dds_sim));
@@ -121,10 +127,6 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
     std::fprintf(stderr, "kairos: domain %d, %zu process(es) started; logs in %s\n", domain, sup.children().size(),
                  logs.c_str());
 
-  // Bounded supervision: a lockstep run slower than 1/20 real time, or a
-  // real-time run 3x late, is a hung run.
-  const double budget = d.timeout_s > 0 ? d.timeout_s
-                                        : 120.0 + (d.mode == "realtime" ? 3.0 * s.duration_s / d.rate : 20.0 * s.duration_s);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(budget);
   int code = node::kExitOk;
   std::string fatal;
@@ -149,8 +151,10 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
         code = node::kExitMiddleware;
         break;
       }
-    } else if (!sup.any_running()) {
-      break;
+    } else {
+      bool running = false;  // the recorder runs until the others are done
+      for (std::size_t i = 0; i < sup.children().size(); ++i) running |= i != recorder && sup.children()[i].running;
+      if (!running) break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -166,10 +170,17 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
     if (planner != SIZE_MAX) sup.wait(planner, std::chrono::milliseconds(5000));
     for (std::size_t a : agents) sup.wait(a, std::chrono::milliseconds(2000));
   }
+  if (recorder != SIZE_MAX)
+    if (std::string e = stop_recorder(sup, recorder, std::chrono::milliseconds(10000)); !e.empty()) {
+      if (fatal.empty()) fatal = e;
+      code = std::max(code, static_cast<int>(node::kExitMiddleware));
+    }
   sup.stop_all(std::chrono::milliseconds(1000));
   if (sim == SIZE_MAX) {
-    for (const Child& c : sup.children())
-      if (c.exit_code != 0) code = std::max(code, c.exit_code == 1 ? 1 : 2);
+    for (std::size_t i = 0; i < sup.children().size(); ++i)
+      if (i != recorder && sup.children()[i].exit_code != 0)
+        code = std::max(code, sup.children()[i].exit_code == 1 ? 1 : 2);
+    if (!fatal.empty()) std::fprintf(stderr, "kairos: %s\n", fatal.c_str());
     for (const Child& c : sup.children())
       std::printf("kairos: %s exited %d (log %s)\n", c.name.c_str(), c.exit_code, c.log_path.c_str());
     return code;

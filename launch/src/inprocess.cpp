@@ -14,6 +14,7 @@
 #include "kairos/agent/pilot.hpp"
 #include "kairos/node/common.hpp"
 #include "kairos/node/exit_codes.hpp"
+#include "kairos/mcap/foxglove_view.hpp"
 #include "kairos/mcap/kairos_recording.hpp"
 #include "kairos/record/metrics_json.hpp"
 #include "kairos/record/recorder.hpp"
@@ -76,13 +77,17 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
   record::Recorder recorder(plans.vehicles, ro);
   // run.mcap: the channels a DDS run carries, log and publish time = sim time.
   std::optional<mcap::KairosRecording> mcap_out;
+  std::optional<mcap::FoxgloveView> view;  // the Foxglove channels beside the raw ones
   if (o.record) {
     mcap_out.emplace(o.out_dir + "/run.mcap");
+    view.emplace(mcap_out->writer());
     wire::PlanHeader h;
     h.n_vehicles = static_cast<std::uint32_t>(rs.agents);
     for (const auto& vp : plans.vehicles) {
       h.target_w = s.mission == scenario::MissionType::kCatch ? s.catch_mission.target_w : vp.contact_w;
-      mcap_out->plan(wire::to_msg(vp, h), 0, 0);
+      const auto plan_msg = wire::to_msg(vp, h);
+      mcap_out->plan(plan_msg, 0, 0);
+      view->plan(plan_msg);
     }
   }
 
@@ -107,9 +112,14 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
       const auto t_ns = static_cast<std::uint64_t>(std::llround(t * 1e9));
       for (std::size_t i = 0; i < rs.agents; ++i) {
         const auto id = static_cast<std::uint32_t>(i);
-        mcap_out->state(wire::to_msg(id, k, t, measured[i]), t_ns, t_ns);
-        mcap_out->command(wire::to_msg(id, k, commands[i]), t_ns, t_ns);
+        const auto state_msg = wire::to_msg(id, k, t, measured[i]);
+        const auto command_msg = wire::to_msg(id, k, commands[i]);
+        mcap_out->state(state_msg, t_ns, t_ns);
+        mcap_out->command(command_msg, t_ns, t_ns);
+        view->state(state_msg);
+        view->command(command_msg);
       }
+      view->tick(t_ns);
       if (k % 20 == 0 || k == rs.steps)
         for (std::size_t c = 0; c < wire::swarm_chunks(rs.agents); ++c)
           mcap_out->swarm(wire::to_swarm_chunk(static_cast<std::uint32_t>(c), k, t, truth), t_ns, t_ns);

@@ -53,10 +53,6 @@ int main(int argc, char** argv) {
       launch::print_summary(opt.out_dir);
       return rc;
     }
-    if (opt.record) {
-      std::fprintf(stderr, "kairos: --record needs --inprocess (recording a DDS run is not implemented yet)\n");
-      return node::kExitUsage;
-    }
     // Vendors are checked here so that a typo is one line, not N failing children.
     for (const std::string* v : {&dist.dds, &dist.dds_sim, &dist.dds_planner, &dist.dds_agents})
       if (!v->empty() || v == &dist.dds) dds::resolve_vendor(*v);

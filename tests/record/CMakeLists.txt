@@ -18,10 +18,33 @@ endforeach()
 
 # The in-process run writes run.mcap (every kairos topic) that Foxglove's
 # readers open, with every schema parsed, every message decoded and every
-# decoded VehicleState equal to the measured state in trajectory.csv.
+# decoded VehicleState equal to the measured state in trajectory.csv, and the
+# Foxglove channels (3-D scene, transforms, plot values) there and consistent
+# with the raw ones.
 set(_run ${CMAKE_CURRENT_BINARY_DIR}/inprocess_run)
 add_test(NAME record_inprocess_run
   COMMAND kairos run ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml --inprocess --record --no-plot --out ${_run})
 set_tests_properties(record_inprocess_run PROPERTIES LABELS record FIXTURES_SETUP record_inprocess TIMEOUT 60)
-add_test(NAME record_inprocess_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_run}/run.mcap --csv ${_run}/trajectory.csv)
+add_test(NAME record_inprocess_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_run}/run.mcap --csv ${_run}/trajectory.csv --viz)
 set_tests_properties(record_inprocess_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_inprocess TIMEOUT 60)
+
+# The distributed run with --record: kairos-record, started by the launcher
+# before the other processes, writes run.mcap with the same checks, so every
+# measured state the sim logged crossed the wire into the file.
+kairos_reserve_domains(_record_domain 2)
+set(_drun ${CMAKE_CURRENT_BINARY_DIR}/distributed_run)
+add_test(NAME record_distributed_run
+  COMMAND kairos run ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml --record --no-plot --domain ${_record_domain} --out ${_drun})
+set_tests_properties(record_distributed_run PROPERTIES LABELS record FIXTURES_SETUP record_distributed TIMEOUT 120)
+add_test(NAME record_distributed_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_drun}/run.mcap --csv ${_drun}/trajectory.csv --viz)
+set_tests_properties(record_distributed_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_distributed TIMEOUT 60)
+
+# kairos-record alone on a silent domain: exit 2 after --start-timeout-s, and
+# the file it leaves is still complete and indexed.
+math(EXPR _silent_domain "${_record_domain} + 1")
+set(_silent ${CMAKE_CURRENT_BINARY_DIR}/silent.mcap)
+add_test(NAME record_silent_domain
+  COMMAND sh -c "$<TARGET_FILE:kairos-record> --domain ${_silent_domain} --start-timeout-s 1 --out ${_silent}; test $? -eq 2")
+set_tests_properties(record_silent_domain PROPERTIES LABELS record FIXTURES_SETUP record_silent TIMEOUT 30)
+add_test(NAME record_silent_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_silent})
+set_tests_properties(record_silent_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_silent TIMEOUT 60)

@@ -1,4 +1,4 @@
-// node validate.mjs FILE.mcap [EXPECTED.json COMPRESSION | --csv trajectory.csv]
+// node validate.mjs FILE.mcap [EXPECTED.json COMPRESSION | --csv trajectory.csv] [--viz]
 // Checks FILE.mcap with Foxglove's own libraries: @mcap/core's indexed reader
 // (chunk CRCs validated; summary and data-section CRCs recomputed with
 // @foxglove/crc), a full pass of the stream reader, every channel's schema
@@ -7,7 +7,12 @@
 // (written by kairos-mcap-sample); without EXPECTED.json every message is
 // only decoded (a kairos run's run.mcap); with --csv every decoded
 // VehicleState of a logged (step, id) must equal the measured state of that
-// trajectory.csv row (printed with %.9g, so to 1e-8 relative). Exit 0 ok, 1 a check failed, 2 the tools
+// trajectory.csv row (printed with %.9g, so to 1e-8 relative); with --viz
+// the Foxglove channels (mcap/foxglove_view.hpp) must be there: a SceneUpdate
+// and a FrameTransforms at least every 1/40 s of sim time (50 Hz written),
+// each transform world -> vehicle_<i> equal to a recorded VehicleState of
+// vehicle i, each scene with every vehicle's body and path, each plot value's
+// thrust equal to a recorded Command's. Exit 0 ok, 1 a check failed, 2 the tools
 // or the file could not be used, 3 bad usage.
 import { readFile } from "node:fs/promises";
 
@@ -23,7 +28,8 @@ try {
   process.exit(2);
 }
 
-const args = process.argv.slice(2);
+const viz = process.argv.includes("--viz");
+const args = process.argv.slice(2).filter((a) => a !== "--viz");
 const csvPath = args[1] === "--csv" ? args[2] : undefined;
 const [file, expectedPath, compression] = csvPath ? [args[0]] : args;
 if (!file || (args[1] === "--csv" && !csvPath) || (expectedPath && !["none", "lz4", "zstd"].includes(compression))) {
@@ -96,6 +102,44 @@ try {
   process.exit(2);
 }
 
+// --viz: what the raw channels say, and the Foxglove messages to check against it.
+const vizSeen = { positions: new Set(), thrusts: new Set(), ids: new Set(), tf: [], scenes: [], plots: [], lastT: 0 };
+function vizCollect(d, v, m) {
+  if (d.schema === "kairos::msg::VehicleState") {
+    vizSeen.positions.add(`${v.id}:${Array.from(v.p_w).join(",")}`);
+    vizSeen.ids.add(v.id);
+    vizSeen.lastT = Math.max(vizSeen.lastT, v.t_s);
+  } else if (d.schema === "kairos::msg::Command") vizSeen.thrusts.add(`${v.id}:${v.thrust_n}`);
+  else if (d.schema === "foxglove::FrameTransforms") vizSeen.tf.push(v);
+  else if (d.schema === "foxglove::SceneUpdate") vizSeen.scenes.push({ v, t: Number(m.publishTime) / 1e9 });
+  else if (d.schema === "kairos::viz::VehiclePlot") vizSeen.plots.push(v);
+}
+function vizCheck() {
+  if (vizSeen.ids.size === 0) fail("--viz: no VehicleState in the file");
+  const want = Math.floor(vizSeen.lastT * 40);
+  if (vizSeen.scenes.length < want) fail(`${vizSeen.scenes.length} SceneUpdate messages over ${vizSeen.lastT} s of sim time, expected at least ${want}`);
+  if (vizSeen.tf.length !== vizSeen.scenes.length) fail(`${vizSeen.tf.length} FrameTransforms, ${vizSeen.scenes.length} SceneUpdates`);
+  for (const f of vizSeen.tf)
+    for (const t of f.transforms) {
+      const id = Number(t.child_frame_id.replace("vehicle_", ""));
+      const p = t.translation;
+      if (t.parent_frame_id !== "world" || !vizSeen.positions.has(`${id}:${p.x},${p.y},${p.z}`))
+        fail(`transform ${t.parent_frame_id} -> ${t.child_frame_id} at (${p.x}, ${p.y}, ${p.z}): no such recorded state`);
+    }
+  for (const { v } of vizSeen.scenes) {
+    const ids = new Set(v.entities.map((e) => e.id));
+    for (const id of vizSeen.ids)
+      for (const e of [`vehicle_${id}`, `path_${id}`]) if (!ids.has(e)) fail(`a SceneUpdate without entity ${e}`);
+    const body = v.entities.find((e) => e.id.startsWith("vehicle_"));
+    if (body && (body.cubes.length !== 1 || body.arrows.length !== 1)) fail(`entity ${body.id}: not one body and one thrust axis`);
+  }
+  for (const p of vizSeen.plots)
+    if (!vizSeen.thrusts.has(`${p.id}:${p.thrust_n}`) && p.thrust_n !== 0) fail(`plot of vehicle ${p.id}: thrust ${p.thrust_n} is no recorded command's`);
+  if (vizSeen.plots.length < want * vizSeen.ids.size) fail(`${vizSeen.plots.length} plot messages, expected at least ${want * vizSeen.ids.size}`);
+  if (failures.length === 0)
+    console.log(`validate: Foxglove channels: ${vizSeen.scenes.length} scenes, ${vizSeen.plots.length} plot values, transforms equal to recorded states`);
+}
+
 const readable = {
   size: async () => BigInt(bytes.byteLength),
   read: async (offset, length) => bytes.subarray(Number(offset), Number(offset + length)),
@@ -154,6 +198,7 @@ try {
         continue;
       }
       const v = d.reader.readMessage(m.data);
+      if (viz) vizCollect(d, v, m);
       const row = csvRows && d.schema === "kairos::msg::VehicleState" ? csvRows.get(`${v.step}/${v.id}`) : undefined;
       if (row) {
         csvRows.delete(`${v.step}/${v.id}`);
@@ -182,6 +227,7 @@ try {
   }
   if (byKey) for (const key of byKey.keys()) fail(`missing message ${key}`);
   if (csvRows) for (const key of csvRows.keys()) fail(`trajectory.csv row step/id ${key} has no VehicleState in the file`);
+  if (viz) vizCheck();
 
   // The stream reader walks every record of the file, validating chunk CRCs.
   const stream = new core.McapStreamReader({ decompressHandlers, validateCrcs: true });

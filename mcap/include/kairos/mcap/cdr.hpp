@@ -1,13 +1,15 @@
 // Minimal XCDR1 little-endian writer for @final types (plain CDR): the 4-byte
 // encapsulation header 00 01 00 00 (CDR_LE), then each primitive aligned to
 // its own size (at most 8) counted from the end of that header; arrays are
-// their elements in order, with no length prefix.
+// their elements in order, with no length prefix; sequences and strings
+// (the Foxglove schemas) a uint32 length, then the elements.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -37,6 +39,15 @@ class CdrWriter {
   template <class T, std::size_t N>
   void put(const std::array<T, N>& a) {
     for (const T& v : a) put(v);
+  }
+
+  // A sequence's element count (its elements follow, each put on its own).
+  void put_length(std::size_t n) { put(static_cast<std::uint32_t>(n)); }
+  // An IDL string: uint32 length including the terminating NUL, the bytes, NUL.
+  void put_string(std::string_view s) {
+    put_length(s.size() + 1);
+    out_.insert(out_.end(), s.begin(), s.end());
+    out_.push_back(0);
   }
 
  private:

@@ -1,0 +1,263 @@
+#include "recorder_node.hpp"
+
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <variant>
+#include <vector>
+
+#include "kairos/dds/topics.hpp"
+#include "kairos/mcap/foxglove_view.hpp"
+#include "kairos/mcap/kairos_recording.hpp"
+#include "kairos/node/exit_codes.hpp"
+
+namespace kairos::record_node {
+namespace {
+
+namespace msg = dds::msg;
+namespace topics = dds::topics;
+using Clock = std::chrono::steady_clock;
+
+// Every kairos topic, in the two groups the recorder subscribes: the swarm-wide
+// topics and each vehicle's. The one list to extend when dds/topics.hpp gains
+// a topic; the rest of the recorder is generic in the message type.
+template <class F>
+void for_each_swarm_topic(F&& f) {
+  f(topics::kPlan);
+  f(topics::kSwarm);
+  f(topics::kStatus);
+}
+template <class F>
+void for_each_vehicle_topic(std::uint32_t id, F&& f) {
+  f(topics::vehicle_state(id));
+  f(topics::vehicle_command(id));
+}
+
+// The topic's own QoS, except keep-all for the keep-last-1 reliable vehicle
+// topics (see recorder_node.hpp): the same reliability and durability, so it
+// matches the same writers, without dropping an untaken sample.
+dds::QosProfile recording_qos(dds::QosProfile q) {
+  return q == dds::QosProfile::State || q == dds::QosProfile::Command ? dds::QosProfile::Stream : q;
+}
+
+std::uint64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000u + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+std::uint64_t seconds_to_ns(double s) { return s > 0 ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0; }
+
+using Sample = std::variant<msg::VehicleState, msg::Command, msg::Plan, msg::SwarmState, msg::AgentStatus>;
+struct Pending {
+  Sample m;
+  const std::string* topic;
+  std::uint64_t log_ns;
+};
+
+// Samples taken by the middleware threads, waiting for the writing thread.
+// The receive time is read under the lock, so the queue is in log-time order.
+class Inbox {
+ public:
+  template <class T>
+  void push(const std::string* topic, const T& m) {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      q_.push_back(Pending{m, topic, realtime_ns()});
+    }
+    cv_.notify_one();
+  }
+  // Moves every queued sample into `out` (cleared first), waiting up to `wait` for one.
+  void take(std::vector<Pending>& out, std::chrono::milliseconds wait) {
+    out.clear();
+    std::unique_lock<std::mutex> lk(mu_);
+    cv_.wait_for(lk, wait, [this] { return !q_.empty(); });
+    out.swap(q_);
+  }
+
+ private:
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::vector<Pending> q_;
+};
+
+struct SubBase {
+  virtual ~SubBase() = default;
+  virtual void take_all() = 0;
+  virtual void detach() = 0;
+};
+
+template <class T>
+struct Sub final : SubBase {
+  Sub(std::string t, Inbox& in) : topic(std::move(t)), inbox(in) {}
+  void take_all() override {
+    while (auto s = reader.take_one()) inbox.push(&topic, *s);
+  }
+  void detach() override { reader.on_data({}); }
+  std::string topic;  // stable address: the queue points at it
+  Inbox& inbox;
+  dds::Reader<T> reader;
+};
+
+class Subscriptions {
+ public:
+  Subscriptions(dds::Participant& p, Inbox& in) : p_(p), in_(in) {}
+  ~Subscriptions() { detach(); }
+
+  template <class T>
+  void add(const dds::Topic<T>& t) {
+    auto s = std::make_unique<Sub<T>>(t.name, in_);
+    s->reader = p_.create_reader<T>(t.name, recording_qos(t.qos));
+    Sub<T>* raw = s.get();
+    s->reader.on_data([raw] { raw->take_all(); });
+    subs_.push_back(std::move(s));
+    raw->take_all();  // what arrived before the callback was set (transient-local history)
+  }
+  void add_vehicles_below(std::uint32_t n) {
+    for (; vehicles_ < n; ++vehicles_) for_each_vehicle_topic(vehicles_, [this](const auto& t) { add(t); });
+  }
+  std::uint32_t vehicles() const { return vehicles_; }
+  std::size_t count() const { return subs_.size(); }
+  void detach() {
+    for (auto& s : subs_) s->detach();
+  }
+  void take_all() {
+    for (auto& s : subs_) s->take_all();
+  }
+
+ private:
+  dds::Participant& p_;
+  Inbox& in_;
+  std::vector<std::unique_ptr<SubBase>> subs_;
+  std::uint32_t vehicles_ = 0;
+};
+
+// Writes samples with their publish time, feeds the Foxglove view and
+// learns what the samples say about the run (swarm size, step length).
+class Writer {
+ public:
+  Writer(mcap::KairosRecording& rec, double viz_rate_hz) : rec_(rec) {
+    if (viz_rate_hz > 0) {
+      mcap::FoxgloveViewOptions vo;
+      vo.rate_hz = viz_rate_hz;
+      view_.emplace(rec.writer(), vo);
+    }
+  }
+  void write(const Pending& p) {
+    std::visit([&](const auto& m) {
+      rec_.write(*p.topic, m, p.log_ns, publish_ns(m, p.log_ns));
+      if (view_) {
+        feed(m);
+        view_->tick(p.log_ns);
+      }
+    }, p.m);
+  }
+  std::uint32_t swarm_size() const { return swarm_size_; }
+
+ private:
+  std::uint64_t publish_ns(const msg::VehicleState& m, std::uint64_t) {
+    if (m.step > 0 && dt_s_ == 0.0) dt_s_ = m.t_s / static_cast<double>(m.step);
+    return seconds_to_ns(m.t_s);
+  }
+  std::uint64_t publish_ns(const msg::Command& m, std::uint64_t log_ns) const {
+    if (m.step == 0) return 0;
+    return dt_s_ > 0 ? seconds_to_ns(static_cast<double>(m.step) * dt_s_) : log_ns;
+  }
+  std::uint64_t publish_ns(const msg::SwarmState& m, std::uint64_t) {
+    if (m.n_total > swarm_size_) swarm_size_ = m.n_total;
+    return seconds_to_ns(m.t_s);
+  }
+  std::uint64_t publish_ns(const msg::Plan& m, std::uint64_t log_ns) {
+    if (m.n_vehicles > swarm_size_) swarm_size_ = m.n_vehicles;
+    return log_ns;
+  }
+  std::uint64_t publish_ns(const msg::AgentStatus&, std::uint64_t log_ns) const { return log_ns; }
+
+  void feed(const msg::VehicleState& m) { view_->state(m); }
+  void feed(const msg::Command& m) { view_->command(m); }
+  void feed(const msg::Plan& m) { view_->plan(m); }
+  void feed(const msg::SwarmState&) {}
+  void feed(const msg::AgentStatus&) {}
+
+  mcap::KairosRecording& rec_;
+  std::optional<mcap::FoxgloveView> view_;
+  double dt_s_ = 0.0;
+  std::uint32_t swarm_size_ = 0;
+};
+
+}  // namespace
+
+int run(const RecorderOptions& o, const std::atomic<bool>& stop) {
+  mcap::WriterOptions wo;
+  wo.compression = o.compression;
+  mcap::KairosRecording rec(o.out, wo);  // first: a bad --out fails before DDS starts
+  Writer writer(rec, o.viz_rate_hz);
+
+  auto participant = dds::make_participant(o.vendor, o.domain, {"kairos-record"});
+  Inbox inbox;
+  Subscriptions subs(*participant, inbox);
+  for_each_swarm_topic([&](const auto& t) { subs.add(t); });
+  subs.add_vehicles_below(o.vehicles);
+  std::fprintf(stderr, "kairos-record: recording domain %d (%s), %zu topics (vehicles 0..%u), into %s\n", o.domain,
+               dds::to_string(o.vendor), subs.count(), subs.vehicles() - 1, o.out.c_str());
+  if (!o.ready_file.empty()) std::ofstream(o.ready_file) << "ready\n";
+
+  const auto t0 = Clock::now();
+  auto last_sample = t0;
+  bool any = false;
+  int code = node::kExitOk;
+  std::vector<Pending> batch;
+  for (;;) {
+    inbox.take(batch, std::chrono::milliseconds(50));
+    for (const Pending& p : batch) writer.write(p);
+    const auto now = Clock::now();
+    if (!batch.empty()) {
+      any = true;
+      last_sample = now;
+    }
+    if (writer.swarm_size() > subs.vehicles()) {
+      std::fprintf(stderr, "kairos-record: the swarm has %u vehicles: subscribing ids %u..%u now, their first samples may be "
+                   "missing (start with --vehicles %u)\n", writer.swarm_size(), subs.vehicles(), writer.swarm_size() - 1,
+                   writer.swarm_size());
+      subs.add_vehicles_below(writer.swarm_size());
+    }
+    const double since_start = std::chrono::duration<double>(now - t0).count();
+    const double idle = std::chrono::duration<double>(now - last_sample).count();
+    if (stop.load()) {
+      code = node::kExitInterrupted;
+      break;
+    }
+    if (o.duration_s > 0 && since_start >= o.duration_s) break;
+    if (any && idle >= o.idle_timeout_s) {
+      std::fprintf(stderr, "kairos-record: no sample for %.1f s: the run is over\n", idle);
+      break;
+    }
+    if (!any && since_start >= o.start_timeout_s) {
+      std::fprintf(stderr, "kairos-record: no kairos sample on domain %d within %.0f s (is a run on this domain and vendor? "
+                   "raise --start-timeout-s)\n", o.domain, o.start_timeout_s);
+      code = node::kExitMiddleware;
+      break;
+    }
+  }
+  // No sample lost on the way out: stop the callbacks, take what the readers
+  // still hold, write it all, then finish the file.
+  subs.detach();
+  subs.take_all();
+  inbox.take(batch, std::chrono::milliseconds(0));
+  for (const Pending& p : batch) writer.write(p);
+  rec.close();
+  const auto& w = rec.writer();
+  std::fprintf(stderr, "kairos-record: %llu messages in %u chunks, %.1f kB, in %s\n",
+               static_cast<unsigned long long>(w.message_count()), w.chunk_count(),
+               static_cast<double>(w.bytes_written()) / 1e3, o.out.c_str());
+  return code;
+}
+
+}  // namespace kairos::record_node
