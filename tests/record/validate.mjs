@@ -163,7 +163,10 @@ try {
   if (expected && reader.chunkIndexes.length < 2) fail(`only ${reader.chunkIndexes.length} chunk(s): chunk boundaries untested`);
   for (const ci of reader.chunkIndexes) {
     if (expected && ci.compression !== want) fail(`chunk at ${ci.chunkStartOffset} compressed '${ci.compression}', expected '${want}'`);
-    if (ci.messageIndexOffsets.size === 0) fail(`chunk at ${ci.chunkStartOffset} has no message index`);
+    // A chunk that holds only Schema and Channel records (start = end = 0, as
+    // the writer marks it) has nothing to index.
+    const empty = ci.messageStartTime === 0n && ci.messageEndTime === 0n && ci.messageIndexOffsets.size === 0;
+    if (ci.messageIndexOffsets.size === 0 && !empty) fail(`chunk at ${ci.chunkStartOffset} has no message index`);
   }
   if (reader.statistics?.chunkCount !== reader.chunkIndexes.length) fail("Statistics.chunkCount != number of Chunk Index records");
   const total = expected ? BigInt(expected.length) : reader.statistics?.messageCount;
