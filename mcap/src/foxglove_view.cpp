@@ -54,13 +54,14 @@ void FoxgloveView::state(const dds::msg::VehicleState& m) {
 void FoxgloveView::command(const dds::msg::Command& m) { v_[m.id].thrust_n = m.thrust_n; }
 
 void FoxgloveView::tick(std::uint64_t log_ns) {
-  // A frame is due when every known vehicle has reached the tick (so each
-  // frame shows the whole swarm), or when the newest state is kMaxLag past
-  // it (a silent vehicle does not stop the view).
+  // A frame is due when every vehicle has reached the tick, so each frame
+  // shows the whole swarm; a vehicle more than kMaxLag_s behind the newest
+  // state (lost, or never heard from) is not waited for.
   if (v_.empty() || newest_t_s_ + 1e-9 < next_tick_s_) return;
-  double slowest = newest_t_s_;
-  for (const auto& [id, v] : v_) slowest = std::min(slowest, v.has_state ? v.s.t_s : -1.0);
-  if (slowest + 1e-9 < next_tick_s_ && newest_t_s_ - next_tick_s_ < kMaxLag_s) return;
+  for (const auto& [id, v] : v_) {
+    const double t = v.has_state ? v.s.t_s : -1e-6;  // before step 0
+    if (t + 1e-9 < next_tick_s_ && t >= newest_t_s_ - kMaxLag_s) return;
+  }
   emit(log_ns, to_ns(newest_t_s_));
   const double period = 1.0 / o_.rate_hz;
   next_tick_s_ = (std::floor(newest_t_s_ / period + 1e-9) + 1.0) * period;

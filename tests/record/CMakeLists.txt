@@ -48,3 +48,13 @@ add_test(NAME record_silent_domain
 set_tests_properties(record_silent_domain PROPERTIES LABELS record FIXTURES_SETUP record_silent TIMEOUT 30)
 add_test(NAME record_silent_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_silent})
 set_tests_properties(record_silent_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_silent TIMEOUT 60)
+
+# docs/foxglove-layout.json: its panels show channels a recording has (3-D:
+# the scene and transforms; Plot: numeric fields of vehicles 0-3, so a
+# 4-vehicle catch).
+set(_lrun ${CMAKE_CURRENT_BINARY_DIR}/layout_run)
+add_test(NAME record_layout_run
+  COMMAND kairos run ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml --inprocess --record --agents 4 --no-plot --out ${_lrun})
+set_tests_properties(record_layout_run PROPERTIES LABELS record FIXTURES_SETUP record_layout TIMEOUT 60)
+add_test(NAME record_layout COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/layout.mjs ${PROJECT_SOURCE_DIR}/docs/foxglove-layout.json ${_lrun}/run.mcap)
+set_tests_properties(record_layout PROPERTIES LABELS record FIXTURES_REQUIRED record_layout TIMEOUT 60)
