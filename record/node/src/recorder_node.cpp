@@ -4,11 +4,11 @@
 
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <thread>
 #include <optional>
 #include <variant>
 #include <vector>
@@ -62,29 +62,27 @@ struct Pending {
   std::uint64_t log_ns;
 };
 
-// Samples taken by the middleware threads, waiting for the writing thread.
+// Samples taken by the middleware threads, waiting for the writing thread,
+// which collects them every kBatchPeriod rather than being woken per sample
+// (the run's own processes share the cores).
 // The receive time is read under the lock, so the queue is in log-time order.
+constexpr std::chrono::milliseconds kBatchPeriod{20};
 class Inbox {
  public:
   template <class T>
   void push(const std::string* topic, const T& m) {
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      q_.push_back(Pending{m, topic, realtime_ns()});
-    }
-    cv_.notify_one();
+    std::lock_guard<std::mutex> lk(mu_);
+    q_.push_back(Pending{m, topic, realtime_ns()});
   }
-  // Moves every queued sample into `out` (cleared first), waiting up to `wait` for one.
-  void take(std::vector<Pending>& out, std::chrono::milliseconds wait) {
+  // Moves every queued sample into `out` (cleared first).
+  void take(std::vector<Pending>& out) {
     out.clear();
-    std::unique_lock<std::mutex> lk(mu_);
-    cv_.wait_for(lk, wait, [this] { return !q_.empty(); });
+    std::lock_guard<std::mutex> lk(mu_);
     out.swap(q_);
   }
 
  private:
   std::mutex mu_;
-  std::condition_variable cv_;
   std::vector<Pending> q_;
 };
 
@@ -215,7 +213,8 @@ int run(const RecorderOptions& o, const std::atomic<bool>& stop) {
   int code = node::kExitOk;
   std::vector<Pending> batch;
   for (;;) {
-    inbox.take(batch, std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(kBatchPeriod);
+    inbox.take(batch);
     for (const Pending& p : batch) writer.write(p);
     const auto now = Clock::now();
     if (!batch.empty()) {
@@ -250,7 +249,7 @@ int run(const RecorderOptions& o, const std::atomic<bool>& stop) {
   // still hold, write it all, then finish the file.
   subs.detach();
   subs.take_all();
-  inbox.take(batch, std::chrono::milliseconds(0));
+  inbox.take(batch);
   for (const Pending& p : batch) writer.write(p);
   rec.close();
   const auto& w = rec.writer();
