@@ -64,3 +64,15 @@ add_test(NAME record_layout_run
 set_tests_properties(record_layout_run PROPERTIES LABELS record FIXTURES_SETUP record_layout TIMEOUT 60)
 add_test(NAME record_layout COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/layout.mjs ${PROJECT_SOURCE_DIR}/docs/foxglove-layout.json ${_lrun}/run.mcap)
 set_tests_properties(record_layout PROPERTIES LABELS record FIXTURES_REQUIRED record_layout TIMEOUT 60)
+
+# Ctrl-C during a recorded run: exit 130, and run.mcap is complete and indexed
+# (kairos-record took SIGTERM from the launcher and finished the file). Real
+# time, so the 12 s run is surely still going when SIGINT comes after 3 s
+# and has flown some states by then (3122 here; at least 100 asserted).
+kairos_reserve_domains(_interrupt_domain 1)
+set(_irun ${CMAKE_CURRENT_BINARY_DIR}/interrupted_run)
+add_test(NAME record_interrupted_run
+  COMMAND sh -c "rm -rf ${_irun}; $<TARGET_FILE:kairos> run ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml --mode realtime --record --no-plot --domain ${_interrupt_domain} --out ${_irun} & pid=$!; sleep 3; kill -INT $pid; wait $pid; rc=$?; echo \"kairos exited $rc\"; test $rc -eq 130")
+set_tests_properties(record_interrupted_run PROPERTIES LABELS record FIXTURES_SETUP record_interrupted TIMEOUT 60)
+add_test(NAME record_interrupted_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_irun}/run.mcap --min-states 100)
+set_tests_properties(record_interrupted_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_interrupted TIMEOUT 60)

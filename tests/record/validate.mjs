@@ -1,4 +1,4 @@
-// node validate.mjs FILE.mcap [EXPECTED.json COMPRESSION | --csv trajectory.csv] [--viz]
+// node validate.mjs FILE.mcap [EXPECTED.json COMPRESSION | --csv trajectory.csv] [--viz] [--min-states N]
 // Checks FILE.mcap with Foxglove's own libraries: @mcap/core's indexed reader
 // (chunk CRCs validated; summary and data-section CRCs recomputed with
 // @foxglove/crc), a full pass of the stream reader, every channel's schema
@@ -12,7 +12,8 @@
 // and a FrameTransforms at least every 1/40 s of sim time (50 Hz written),
 // each transform world -> vehicle_<i> equal to a recorded VehicleState of
 // vehicle i, each scene with every vehicle's body and path, each plot value's
-// thrust equal to a recorded Command's. Exit 0 ok, 1 a check failed, 2 the tools
+// thrust equal to a recorded Command's; with --min-states N at least N
+// VehicleState messages. Exit 0 ok, 1 a check failed, 2 the tools
 // or the file could not be used, 3 bad usage.
 import { readFile } from "node:fs/promises";
 
@@ -29,7 +30,9 @@ try {
 }
 
 const viz = process.argv.includes("--viz");
-const args = process.argv.slice(2).filter((a) => a !== "--viz");
+const minAt = process.argv.indexOf("--min-states");
+const minStates = minAt > 0 ? Number(process.argv[minAt + 1]) : 0;
+const args = process.argv.slice(2).filter((a, i, all) => a !== "--viz" && a !== "--min-states" && all[i - 1] !== "--min-states");
 const csvPath = args[1] === "--csv" ? args[2] : undefined;
 const [file, expectedPath, compression] = csvPath ? [args[0]] : args;
 if (!file || (args[1] === "--csv" && !csvPath) || (expectedPath && !["none", "lz4", "zstd"].includes(compression))) {
@@ -190,6 +193,7 @@ try {
 
   const byKey = expected ? new Map(expected.map((e) => [`${e.topic}#${e.sequence}`, e])) : null;
   let seen = 0;
+  let statesSeen = 0;
   let lastLog = -1n;
   for await (const m of reader.readMessages({ validateCrcs: true })) {
     const d = decoders.get(m.channelId);
@@ -201,6 +205,7 @@ try {
         continue;
       }
       const v = d.reader.readMessage(m.data);
+      if (d.schema === "kairos::msg::VehicleState") ++statesSeen;
       if (viz) vizCollect(d, v, m);
       const row = csvRows && d.schema === "kairos::msg::VehicleState" ? csvRows.get(`${v.step}/${v.id}`) : undefined;
       if (row) {
@@ -231,6 +236,7 @@ try {
   if (byKey) for (const key of byKey.keys()) fail(`missing message ${key}`);
   if (csvRows) for (const key of csvRows.keys()) fail(`trajectory.csv row step/id ${key} has no VehicleState in the file`);
   if (viz) vizCheck();
+  if (statesSeen < minStates) fail(`${statesSeen} VehicleState messages, expected at least ${minStates}`);
 
   // The stream reader walks every record of the file, validating chunk CRCs.
   const stream = new core.McapStreamReader({ decompressHandlers, validateCrcs: true });
