@@ -19,11 +19,19 @@ double ring_radius_for(std::size_t n, double requested_m, double min_spacing_m) 
   return std::max(requested_m, chord_radius);
 }
 
-PlanResult plan_catch(const CatchMission& m, const std::vector<Eigen::Vector3d>& starts) {
+double min_tbg_window_s(double distance_m, double accel_max_mps2) {
+  return std::sqrt(10.0 / std::sqrt(3.0) * std::max(distance_m, 0.0) / accel_max_mps2);
+}
+
+CatchReplanResult replan_catch(const CatchMission& m, const CatchReplan& at) {
+  const std::vector<Eigen::Vector3d>& starts = at.positions_w;
   const std::size_t n = starts.size();
   if (n == 0) throw std::invalid_argument("catch mission: no vehicles");
+  if (at.ids.size() != n) throw std::invalid_argument("catch re-plan: one id per position needed");
   if (!(m.t_b_s > m.t0_s)) throw std::invalid_argument("catch mission: t_b must be after t0");
-  PlanResult out;
+  if (at.move_infeasible && !(m.accel_max_mps2 > 0.0)) throw std::invalid_argument("catch mission: accel_max_mps2 must be > 0");
+  CatchReplanResult result;
+  PlanResult& out = result.plans;
   const double spacing = m.spacing_margin * m.safety_distance_m;
   out.ring_radius_m = n == 1 ? 0.0 : ring_radius_for(n, m.ring_radius_m, spacing);
   out.circle_radius_m = ring_radius_for(n, std::max(m.circle_radius_m, out.ring_radius_m), spacing);
@@ -32,25 +40,30 @@ PlanResult plan_catch(const CatchMission& m, const std::vector<Eigen::Vector3d>&
   std::vector<double> slot_angle(n);
   for (std::size_t j = 0; j < n; ++j) {
     slot_angle[j] = m.ring_phase_rad + 2.0 * kPi * static_cast<double>(j) / static_cast<double>(n);
-    slots[j] = m.target_w + out.ring_radius_m * Eigen::Vector3d(std::cos(slot_angle[j]), std::sin(slot_angle[j]), 0.0);
+    slots[j] = at.target_w + out.ring_radius_m * Eigen::Vector3d(std::cos(slot_angle[j]), std::sin(slot_angle[j]), 0.0);
   }
   const std::vector<std::size_t> assignment = assign_min_sum_squared(starts, slots);
   out.planned_min_separation_m =
       n < 2 ? std::numeric_limits<double>::infinity() : synchronized_min_separation(starts, slots, assignment);
 
   out.vehicles.resize(n);
+  result.late_meeting.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     VehiclePlan& vp = out.vehicles[i];
-    vp.vehicle_id = static_cast<std::uint32_t>(i);
+    vp.vehicle_id = at.ids[i];
     vp.contact_w = slots[assignment[i]];
     vp.yaw_ref_rad = m.yaw_ref_rad;
-    vp.phases.push_back(Phase{m.t0_s, m.t_b_s, hold_at(vp.contact_w)});
+    // The earliest meeting this vehicle can make from where it is now.
+    const double earliest = at.t_now_s + min_tbg_window_s((vp.contact_w - starts[i]).norm(), m.accel_max_mps2);
+    const double t_meet = at.move_infeasible ? std::max(m.t_b_s, earliest) : m.t_b_s;
+    result.late_meeting[i] = t_meet > m.t_b_s ? 1 : 0;
+    vp.phases.push_back(Phase{at.t_now_s, t_meet, hold_at(vp.contact_w)});
     if (m.circle_after) {
       // Second TBG phase: from the contact point onto the circle slot radially
       // outside it. Slots keep their angular spacing on the circle, so for two
       // vehicles they stay in opposite phase and never meet.
       OrbitSpec c;
-      c.center_w = m.target_w;
+      c.center_w = at.target_w;
       c.axis_a_w = Eigen::Vector3d::UnitX();
       c.axis_b_w = Eigen::Vector3d::UnitY();
       c.radius_m = out.circle_radius_m;
@@ -58,11 +71,21 @@ PlanResult plan_catch(const CatchMission& m, const std::vector<Eigen::Vector3d>&
       // (radius x rate), not its angular rate.
       c.rate_radps = m.circle_rate_radps * (m.circle_radius_m > 0 ? m.circle_radius_m / out.circle_radius_m : 1.0);
       c.phase0_rad = slot_angle[assignment[i]];
-      c.t_ref_s = m.t_b_s;
-      vp.phases.push_back(Phase{m.t_b_s, m.t_b_s + m.circle_capture_s, c});
+      c.t_ref_s = t_meet;
+      vp.phases.push_back(Phase{t_meet, t_meet + m.circle_capture_s, c});
     }
   }
-  return out;
+  return result;
+}
+
+PlanResult plan_catch(const CatchMission& m, const std::vector<Eigen::Vector3d>& starts) {
+  CatchReplan at;
+  at.t_now_s = m.t0_s;
+  at.target_w = m.target_w;
+  at.positions_w = starts;
+  at.move_infeasible = false;
+  for (std::size_t i = 0; i < starts.size(); ++i) at.ids.push_back(static_cast<std::uint32_t>(i));
+  return replan_catch(m, at).plans;
 }
 
 PlanResult plan_track(const TrackMission& m, std::size_t n) {

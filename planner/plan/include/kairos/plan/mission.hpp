@@ -32,6 +32,9 @@ struct CatchMission {
   double circle_rate_radps = 1.0;  ///< at circle_radius_m; a grown circle keeps the speed
 
   double circle_capture_s = 3.0;  ///< length of the second TBG window [s]
+  /// Largest reference acceleration a re-plan may ask of a vehicle [m/s^2]:
+  /// a contact point it cannot reach by t_b within it moves to a later meeting.
+  double accel_max_mps2 = 4.0;
 };
 
 /// Track one reference trajectory per vehicle (helix, loops): vehicle i flies
@@ -55,6 +58,41 @@ struct PlanResult {
 /// minimum sum of squared distances (CAPT).
 PlanResult plan_catch(const CatchMission& mission, const std::vector<Eigen::Vector3d>& initial_positions_w);
 PlanResult plan_track(const TrackMission& mission, std::size_t n_vehicles);
+
+/// A re-plan of a running catch at time t_now_s: the vehicles present (their
+/// ids and current positions) and where the target will be at t_b.
+struct CatchReplan {
+  double t_now_s = 0.0;
+  Eigen::Vector3d target_w = Eigen::Vector3d::Zero();  ///< predicted target position at t_b [m]
+  std::vector<std::uint32_t> ids;                      ///< vehicles present
+  std::vector<Eigen::Vector3d> positions_w;            ///< their current positions [m]
+  /// Move a meeting that accel_max_mps2 cannot make by t_b (false: keep t_b
+  /// for everyone, as the initial plan does: the scenario asked for it).
+  bool move_infeasible = true;
+};
+
+/// The plans of a re-plan: contact points re-spaced on the ring around
+/// target_w for the vehicles present, assigned by minimum sum of squares from
+/// their current positions; each first phase starts at t_now_s and its TBG
+/// window ends at the mission's absolute t_b (the time scale shrinks, the
+/// arrival time holds). A vehicle that cannot reach its contact point by t_b
+/// within accel_max_mps2 (see min_tbg_window_s) gets the earliest feasible
+/// meeting instead (its first phase ends later; late_meeting in the result).
+/// PlanResult::vehicles is in `ids` order. plan_catch is the re-plan at t0
+/// from the initial positions.
+struct CatchReplanResult {
+  PlanResult plans;
+  std::vector<char> late_meeting;  ///< per vehicle: t_b could not be met
+};
+CatchReplanResult replan_catch(const CatchMission& mission, const CatchReplan& at);
+
+/// Shortest TBG window [s] in which the position reference moves `distance_m`
+/// with peak acceleration at most accel_max_mps2: the reference follows the
+/// TBG's quintic chi, whose second derivative peaks at 10/sqrt(3) per
+/// window^2, so T = sqrt(10/sqrt(3) d / a_max). (The TBG's exponent 1 + eps
+/// shapes the error slightly differently; eps <= 0.1 changes the peak by a few
+/// per cent.)
+double min_tbg_window_s(double distance_m, double accel_max_mps2);
 
 /// Ring radius so that neighbouring slots are >= min_spacing apart (chord).
 double ring_radius_for(std::size_t n, double requested_m, double min_spacing_m);
