@@ -93,8 +93,8 @@ struct Point {
 };
 
 Point run_point(const NetworkOptions& o, const std::string& bin, const std::string& spec, double delay_ms,
-                double loss_pct, const std::string& dir, double timeout_s, const std::atomic<bool>& stop,
-                bool& skipped, std::string& skip_reason) {
+                double loss_pct, int playout_steps, const std::string& dir, double timeout_s,
+                const std::atomic<bool>& stop, bool& skipped, std::string& skip_reason) {
   Point pt;
   make_dirs(dir);
   const std::string harness = std::string(KAIROS_SOURCE_DIR) + "/tests/distributed/run.sh";
@@ -102,9 +102,10 @@ Point run_point(const NetworkOptions& o, const std::string& bin, const std::stri
   const unsigned seed = o.seed * 1000003u + static_cast<unsigned>(std::lround(delay_ms * 100)) * 131u +
                         static_cast<unsigned>(std::lround(loss_pct * 100));
   const std::string log = dir + "/netpoint.log";
-  Child c({"/bin/bash", harness, "--bin", bin, "--src", KAIROS_SOURCE_DIR, "netpoint", spec, fmt(delay_ms),
-           fmt(loss_pct), std::to_string(seed), o.scenario},
-          log, {"KN_WORK=" + dir});
+  std::vector<std::string> args{"/bin/bash", harness, "--bin", bin, "--src", KAIROS_SOURCE_DIR, "netpoint", spec,
+                                fmt(delay_ms), fmt(loss_pct), std::to_string(seed), o.scenario, fmt(o.jitter_ms)};
+  if (playout_steps > 0) args.insert(args.end(), {"--playout-steps", std::to_string(playout_steps)});
+  Child c(args, log, {"KN_WORK=" + dir});
   int rc = -1;
   const double t_end = mono_s() + timeout_s;
   while (mono_s() < t_end && !stop.load()) {
@@ -113,7 +114,10 @@ Point run_point(const NetworkOptions& o, const std::string& bin, const std::stri
   }
   // The harness cleans its namespaces on SIGTERM: give it time before SIGKILL.
   if (rc < 0) c.stop(std::chrono::milliseconds(15000));
-  pt.j = json{{"dds", spec}, {"delay_ms", delay_ms}, {"loss_pct", loss_pct}, {"relay_seed", seed}, {"log", log}};
+  pt.j = json{{"dds", spec},           {"delay_ms", delay_ms},
+              {"jitter_ms", o.jitter_ms}, {"loss_pct", loss_pct},
+              {"controller", o.controller}, {"playout_steps", playout_steps},
+              {"relay_seed", seed},     {"log", log}};
   const std::string text = slurp(log);
   if (rc == 77) {
     skipped = true;
@@ -201,6 +205,10 @@ json tolerated(std::map<double, double> e_by_delay, double tol) {
 
 }  // namespace
 
+int playout_steps_for(double delay_ms, double jitter_ms, double dt_s) {
+  return static_cast<int>(std::ceil((2.0 * (delay_ms + jitter_ms) + kPlayoutMarginMs) * 1e-3 / dt_s));
+}
+
 int cmd_network(const NetworkOptions& o_in, const std::atomic<bool>& stop) {
   NetworkOptions o = o_in;
   std::vector<std::string> specs;
@@ -211,6 +219,17 @@ int cmd_network(const NetworkOptions& o_in, const std::atomic<bool>& stop) {
     losses = parse_numbers(o.loss_pct, "--loss-pct");
     for (double l : losses)
       if (l > 100) throw std::invalid_argument("--loss-pct: " + fmt(l) + " is above 100");
+    if (!std::isfinite(o.jitter_ms) || o.jitter_ms < 0)
+      throw std::invalid_argument("--jitter-ms: " + fmt(o.jitter_ms) + " is not a non-negative number of ms");
+    // controller.type (smc_tbg | lee) is not in this build's scenarios yet: only the shipped controller flies.
+    if (o.controller != "smc_tbg")
+      throw std::invalid_argument("--controller: '" + o.controller + "' is not available (this build flies smc_tbg)");
+    if (o.playout != "auto" && o.playout != "none") {
+      char* end = nullptr;
+      const long n = std::strtol(o.playout.c_str(), &end, 10);
+      if (o.playout.empty() || *end != '\0' || n < 0 || n > 10000)
+        throw std::invalid_argument("--playout: '" + o.playout + "' is not auto, none or a number of steps 0..10000");
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos-bench network: %s\n", e.what());
     return 3;
@@ -254,6 +273,9 @@ int cmd_network(const NetworkOptions& o_in, const std::atomic<bool>& stop) {
              {"t_b_s", sc.t_b_s()},
              {"duration_s", sc.duration_s},
              {"mode", "realtime"},
+             {"jitter_ms", o.jitter_ms},
+             {"controller", o.controller},
+             {"playout", o.playout},
              {"topology", "sim | planner | agent 0 | agent 1 in 4 network namespaces on one bridge; the sim's link "
                           "through kairos-netem (delay_ms one-way and loss_pct in each direction)"},
              {"tolerance_m", o.tolerance_m},
@@ -272,10 +294,13 @@ int cmd_network(const NetworkOptions& o_in, const std::atomic<bool>& stop) {
       auto one = [&](double d) -> bool {
         if (stop.load()) return false;
         char tag[96];
-        std::snprintf(tag, sizeof tag, "%s-d%g-l%g", spec.c_str(), d, loss);
+        std::snprintf(tag, sizeof tag, "%s-d%g-j%g-l%g", spec.c_str(), d, o.jitter_ms, loss);
         bool skipped = false;
         std::string why;
-        Point p = run_point(o, bin, spec, d, loss, o.out + "/points/" + tag, timeout_s, stop, skipped, why);
+        const int playout = o.playout == "auto"   ? playout_steps_for(d, o.jitter_ms, sc.dt_s)
+                            : o.playout == "none" ? 0
+                                                  : std::atoi(o.playout.c_str());
+        Point p = run_point(o, bin, spec, d, loss, playout, o.out + "/points/" + tag, timeout_s, stop, skipped, why);
         if (skipped) {
           std::fprintf(stderr, "kairos-bench network: skipped: %s\n", why.c_str());
           rc = 4;
@@ -292,9 +317,10 @@ int cmd_network(const NetworkOptions& o_in, const std::atomic<bool>& stop) {
           e_by_delay[d] = p.e_max;
           auto mm = [&](const char* k) { return p.j[k].is_number() ? p.j[k].get<double>() * 1e3 : INFINITY; };
           std::fprintf(stderr,
-                       "[%zu/%zu] %s delay %g ms loss %g %%: e(t_b) max %.2f mm, RMS after t_b %.2f mm, p99 command age "
-                       "%s steps%s  (%.0f s elapsed, ~%.0f s left)\n",
-                       done, planned, spec.c_str(), d, loss, mm("arrival_error_max_m"), mm("rms_error_after_tb_max_m"),
+                       "[%zu/%zu] %s delay %g ms (+-%g) loss %g %%, playout %d: e(t_b) max %.2f mm, RMS after t_b "
+                       "%.2f mm, p99 command age %s steps%s  (%.0f s elapsed, ~%.0f s left)\n",
+                       done, planned, spec.c_str(), d, o.jitter_ms, loss, playout, mm("arrival_error_max_m"),
+                       mm("rms_error_after_tb_max_m"),
                        p.j["p99_age_steps"].dump().c_str(), p.j["diverged"].get<bool>() ? ", DIVERGED" : "", el, eta);
         }
         points.push_back(p.j);

@@ -17,7 +17,20 @@ struct NetworkOptions {
   std::string out;                         ///< default bench-out/network
   double point_timeout_s = 0.0;            ///< 0: scenario duration + 90 s
   unsigned seed = 1;                       ///< relay loss seed base (each point derives its own)
+  double jitter_ms = 0.0;                  ///< uniform +- jitter around the delay, each direction [ms]
+  std::string controller = "smc_tbg";      ///< the agents' controller (smc_tbg until controller.type lands)
+  /// Playout delay of each point: "auto" (playout_steps_for: the loop delay
+  /// 2 (d + jitter) plus kPlayoutMarginMs, in steps), "none" (the sim holds
+  /// the newest command), or a number of steps.
+  std::string playout = "auto";
 };
+
+/// Compute, DDS and scheduling time on top of the wire's loop delay that the
+/// automatic playout leaves each command [ms] (a loaded 2-core host's p99
+/// command round trip without impairment is ~1-2 ms).
+inline constexpr double kPlayoutMarginMs = 3.0;
+/// The automatic playout delay for a one-way delay and jitter, in steps of dt_s.
+int playout_steps_for(double delay_ms, double jitter_ms, double dt_s);
 
 // Exit codes: 0 every point ran, 1 a point's harness failed (the others are
 // still written), 2 cannot run (binaries/harness missing), 3 usage, 4 skipped:

@@ -28,6 +28,10 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
   run->add_option("--mode", dist.mode, "lockstep (deterministic, default) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   run->add_option("--rate", dist.rate, "realtime: sim seconds per wall second (default 1)")->check(node::finite_positive());
+  run->add_option("--playout-steps", dist.playout_steps,
+                  "DDS runs: the sim integrates each command N steps after the state it answers, the agents predict "
+                  "over those N steps (turns network delay and jitter up to N steps into a known delay; default 0)")
+      ->check(CLI::Range(0, 10000));
   run->add_option("--dds", dist.dds, "DDS vendor of every process: cyclone or fastdds (default: KAIROS_DDS, else cyclone)");
   run->add_option("--dds-sim", dist.dds_sim, "vendor of kairos-sim (mixed runs)");
   run->add_option("--dds-planner", dist.dds_planner, "vendor of kairos-planner (mixed runs)");

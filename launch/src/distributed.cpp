@@ -96,6 +96,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       a.insert(a.end(), {"--agents", std::to_string(rs.agents), "--seed", std::to_string(rs.seed), "--mode", d.mode,
                          "--rate", std::to_string(d.rate), "--out", o.out_dir});
       if (o.log_hz > 0) a.insert(a.end(), {"--log-hz", std::to_string(o.log_hz)});
+      if (d.playout_steps > 0) a.insert(a.end(), {"--playout-steps", std::to_string(d.playout_steps)});
       sim = sup.spawn("sim", a, logs + "/sim.log");
     }
     if (!d.only_set || d.only_planner) {
@@ -110,6 +111,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       std::vector<std::string> a{bin + "/kairos-agent", "--id", std::to_string(i)};
       const auto c = common(vendor(d.dds_agents));
       a.insert(a.end(), c.begin(), c.end());
+      if (d.playout_steps > 0) a.insert(a.end(), {"--playout-steps", std::to_string(d.playout_steps)});
       if (d.faults.count(i)) a.insert(a.end(), {"--fault", d.faults.at(i)});
       agents.push_back(sup.spawn("agent-" + std::to_string(i), a, logs + "/agent-" + std::to_string(i) + ".log"));
     }

@@ -15,6 +15,7 @@ struct DistributedOptions {
   std::string scenario_path;     ///< passed to every child (absolute)
   std::string mode = "lockstep";  ///< lockstep | realtime
   double rate = 1.0;             ///< realtime: sim seconds per wall second
+  unsigned playout_steps = 0;    ///< --playout-steps, to the sim and every agent
   std::string dds;               ///< vendor for every process ("" = KAIROS_DDS or cyclone)
   std::string dds_sim, dds_planner, dds_agents;  ///< per-process overrides (mixed runs)
   int domain = -1;               ///< -1: a fresh one

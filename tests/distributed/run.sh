@@ -14,8 +14,9 @@
 #   n8 VENDORS                  8 agents spread over 4 namespaces
 #   subnets                     two hosts on two subnets behind a router: discovery needs peer lists
 #   subnets-run VENDOR          the same two hosts: `kairos run --only sim,planner` | `--only agents=0-1`
-#   netpoint VENDORS D L SEED [SCENARIO]
-#                               realtime catch, the sim's link at D ms one-way / L % loss (kairos-bench network)
+#   netpoint VENDORS D L SEED [SCENARIO [JITTER_MS [RUN_ARGS...]]]
+#                               realtime catch, the sim's link at D ms one-way (+- JITTER_MS) / L % loss;
+#                               RUN_ARGS go to every `kairos run` (e.g. --playout-steps N) (kairos-bench network)
 #   check-clean                 no kairos namespaces, relays or processes left (fixture cleanup)
 # VENDORS: cyclone | fastdds | mixed (sim cyclone, planner fastdds, agent 0 fastdds, agent 1 cyclone)
 #
@@ -492,14 +493,15 @@ case_subnets_run() {
 # reaches the sim DELAY_MS late (the loop delay is 2 x DELAY_MS on top of the
 # 1 ms step). The flight's own criteria may fail (that is the measurement):
 # exit 0 whenever the sim wrote metrics.json, printed as `netpoint: run_dir=DIR`.
-#   netpoint VENDORS DELAY_MS LOSS_PCT SEED [SCENARIO]
+#   netpoint VENDORS DELAY_MS LOSS_PCT SEED [SCENARIO [JITTER_MS [RUN_ARGS...]]]
 case_netpoint() {
-  local spec=$1 delay=$2 loss=$3 seed=$4 scenario=${5:-$KN_SRC/scenarios/catch.yaml}
+  local spec=$1 delay=$2 loss=$3 seed=$4 scenario=${5:-$KN_SRC/scenarios/catch.yaml} jitter=${6:-0}
+  if [ $# -gt 6 ]; then shift 6; else shift $#; fi
   need_bin kairos kairos-sim kairos-planner kairos-agent kairos-netem
   vendors "$spec" 2
-  four_hosts --delay "${delay}ms" --loss "${loss}%" --seed "$seed"
-  dist_run rt "$scenario" 7 sim:sim planner:planner a0:agents=0 a1:agents=1 -- --mode realtime || true
-  echo "netpoint $spec delay ${delay} ms loss ${loss} %: wall $RUN_WALL s"
+  four_hosts --delay "${delay}ms" --jitter "${jitter}ms" --loss "${loss}%" --seed "$seed"
+  dist_run rt "$scenario" 7 sim:sim planner:planner a0:agents=0 a1:agents=1 -- --mode realtime "$@" || true
+  echo "netpoint $spec delay ${delay} ms jitter ${jitter} ms loss ${loss} %: wall $RUN_WALL s"
   kn_relay_stop sim | sed 's/^/  relay sim: /'
   [ -s "$RUN_DIR/metrics.json" ] || kn_die "the sim wrote no metrics.json (logs in $KN_WORK)"
   echo "netpoint: run_dir=$RUN_DIR"

@@ -50,6 +50,7 @@ AgentNode::AgentNode(AgentOptions o, const std::atomic<bool>& stop) : o_(std::mo
   status_w_ = dds::topics::kStatus.writer(*p_);
   plan_r_ = dds::topics::kPlan.reader(*p_);
   cmd_w_ = dds::topics::vehicle_command(o_.id).writer(*p_);
+  if (o_.playout_steps > 0) predictor_ = std::make_unique<DelayPredictor>(o_.playout_steps, o_.dt_s);
   state_r_ = dds::topics::vehicle_state(o_.id).reader(*p_);
 }
 
@@ -143,12 +144,15 @@ void AgentNode::handle(const msg::VehicleState& s) {
     hung_ = true;
     return;
   }
-  // Time from the step index, exactly as the in-process run: t = k * dt.
-  const double t = static_cast<double>(s.step) * o_.dt_s;
+  // Time from the step index, exactly as the in-process run: t = k * dt; with
+  // a playout delay D the command is for step k + D, from the state predicted there.
+  const double t = static_cast<double>(s.step + o_.playout_steps) * o_.dt_s;
   // Consecutive steps (lockstep): dt. Skipped steps (realtime): the elapsed sim time.
   const double dt_used =
       (!has_last_ || s.step == last_step_ + 1) ? o_.dt_s : static_cast<double>(s.step - last_step_) * o_.dt_s;
-  core::Command c = pilot_->update(t, dt_used, wire::from_msg(s));
+  const core::VehicleState measured = wire::from_msg(s);
+  core::Command c = pilot_->update(t, dt_used, predictor_ ? predictor_->predict(s.step, measured) : measured);
+  if (predictor_) predictor_->sent(s.step, c);
   if (o_.fault.kind == Fault::kNanAtStep && s.step == o_.fault.step) {
     std::fprintf(stderr, "kairos-agent: vehicle %u: fault injection: NaN thrust at step %llu\n", o_.id,
                  static_cast<unsigned long long>(s.step));

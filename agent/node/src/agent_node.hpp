@@ -13,6 +13,7 @@
 #include "kairos/agent/pilot.hpp"
 #include "kairos/control/controller.hpp"
 #include "kairos/dds/dds.hpp"
+#include "delay_predictor.hpp"
 
 namespace kairos::agent_node {
 
@@ -33,6 +34,10 @@ struct AgentOptions {
   int domain = 0;
   double plan_timeout_s = 60.0;
   double idle_timeout_s = 10.0;
+  /// The sim applies the command answering state k at step k + playout_steps
+  /// (kairos-sim --playout-steps, the same number): the pilot is given the
+  /// state predicted at that step (delay_predictor.hpp). 0: no prediction.
+  std::uint64_t playout_steps = 0;
   Fault fault;
 };
 
@@ -66,6 +71,7 @@ class AgentNode {
   dds::Reader<dds::msg::VehicleState> state_r_;
   dds::Writer<dds::msg::Command> cmd_w_;
   std::unique_ptr<agent::Pilot> pilot_;
+  std::unique_ptr<DelayPredictor> predictor_;  // playout_steps > 0
 
   bool has_last_ = false;
   std::uint64_t last_step_ = 0;  // the newest step answered

@@ -1,7 +1,7 @@
 // kairos-agent: one vehicle's controller process (see agent_node.hpp).
 //
 //   kairos-agent --id I --scenario F [--dds V] [--domain D] [--plan-timeout-s 60]
-//                [--idle-timeout-s 10] [--fault none|nan-at-step:K|hang-at-step:K|exit-at-step:K|kill-at-step:K]
+//                [--idle-timeout-s 10] [--playout-steps 0] [--fault none|nan-at-step:K|hang-at-step:K|exit-at-step:K|kill-at-step:K]
 //
 // --fault is a TEST HOOK for the system tests (fault injection), not a feature:
 //   nan-at-step:K   sends a NaN thrust at step K, then continues normally
@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
       ->check(node::finite_positive());
   app.add_option("--idle-timeout-s", o.idle_timeout_s, "exit when no state arrives for this long (default 10)")
       ->check(node::finite_positive());
+  app.add_option("--playout-steps", o.playout_steps,
+                 "the sim's playout delay (kairos-sim --playout-steps, the same number): each command is computed for "
+                 "the step it is applied at, from the state predicted there (default 0: none)")
+      ->check(CLI::Range(0, 10000));
   app.add_option("--fault", fault_text,
                  "TEST HOOK (fault injection): none|nan-at-step:K|hang-at-step:K|exit-at-step:K|kill-at-step:K (default none)");
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;

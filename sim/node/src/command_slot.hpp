@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "kairos/core/state.hpp"
 #include "kairos/dds/dds.hpp"
@@ -76,7 +77,28 @@ struct CommandSlot {
   std::uint64_t foreign = 0;   ///< samples from any other writer, ignored
   /// The agent's newest sample was rejected and no valid one came since.
   bool rejected_since_answer = false;
+  /// Playout (kairos-sim --playout-steps D > 0): the valid commands by the
+  /// step they answer, slot step % size (size D + kPlayoutSlack), so that
+  /// step j integrates the answer to state j - D even when newer ones came.
+  struct Played {
+    bool has = false;
+    dds::msg::Command cmd{};
+  };
+  std::vector<Played> playout;
+  /// The newest valid command answering a state <= s still in the playout
+  /// ring (nullptr: none).
+  const dds::msg::Command* played(std::uint64_t s) const {
+    const std::uint64_t n = playout.size();
+    for (std::uint64_t back = 0; back < n && back <= s; ++back) {
+      const Played& p = playout[(s - back) % n];
+      if (p.has && p.cmd.step == s - back) return &p.cmd;
+    }
+    return nullptr;
+  }
 };
+/// Ring entries beyond the playout delay: commands this many steps late are
+/// still found (older ones count as missing).
+inline constexpr std::uint64_t kPlayoutSlack = 256;
 
 /// What one command sample read on vehicle `id`'s topic is to the sim.
 enum class Offer {
@@ -99,6 +121,10 @@ inline Offer offer(CommandSlot& slot, std::uint32_t id, const dds::msg::Command&
     ++slot.rejected;
     slot.rejected_since_answer = true;
     return Offer::kRejected;
+  }
+  if (!slot.playout.empty()) {  // every valid command keeps its place for the playout, overtaken or not
+    CommandSlot::Played& p = slot.playout[c.step % slot.playout.size()];
+    if (!p.has || p.cmd.step <= c.step) p = {true, c};
   }
   if (slot.has && c.step < slot.cmd.step) return Offer::kOlder;  // keep the newest
   slot.has = true;

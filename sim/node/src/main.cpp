@@ -2,6 +2,7 @@
 //
 //   kairos-sim --scenario F --agents N [--seed S] [--mode lockstep|realtime] [--rate R]
 //              [--dds V] [--domain D] --out DIR [--start-timeout-s 60] [--step-timeout-ms 2000] [--log-hz H]
+//              [--playout-steps N]
 //
 // Writes DIR/trajectory.csv and DIR/metrics.json. Exit codes: 0 success,
 // 1 a success criterion failed or a vehicle was lost, 2 middleware / start
@@ -37,6 +38,10 @@ int main(int argc, char** argv) {
   app.add_option("--latency-out", o.latency_out,
                  "lockstep: write every vehicle-step's round trip (state written -> answering command received) as CSV "
                  "step,vehicle,rtt_ns to this file at the end (kairos-bench latency)");
+  app.add_option("--playout-steps", o.playout_steps,
+                 "playout delay: step k integrates the command answering state k - N, so network jitter up to N steps "
+                 "becomes a fixed, known delay (give the agents the same --playout-steps; default 0: none)")
+      ->check(CLI::Range(0, 10000));
   app.add_option("--log-hz", o.log_hz, "trajectory.csv rows per simulated second (default: the scenario's, thinned for N > 16)")
       ->check(node::finite_positive());
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;

@@ -39,7 +39,7 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop)
       step_timeout_ns_(static_cast<std::int64_t>(o_.step_timeout_ms) * 1'000'000),
       initial_(scenario::initial_states(o_.scenario, n_, o_.seed)),
       world_(std::make_unique<world::World>(scenario::world_config(o_.scenario, initial_, o_.seed))),
-      transport_(o_.vendor, o_.domain, n_, o_.scenario.dt_s, envelope_for(o_.scenario.airframe)),
+      transport_(o_.vendor, o_.domain, n_, o_.scenario.dt_s, envelope_for(o_.scenario.airframe), o_.playout_steps),
       detector_(n_, loss_policy(o_.step_timeout_ms)),
       stats_(n_, !o_.latency_out.empty(), static_cast<std::size_t>(steps_ + 1) * n_),
       commands_(n_),
@@ -98,8 +98,13 @@ void SimNode::detect_locked(std::uint64_t k, std::int64_t now_ns) {
 
 void SimNode::collect_locked(std::uint64_t k) {
   const bool hold = o_.mode == Mode::kRealtime;
+  const std::uint64_t d = o_.playout_steps;
   for (std::size_t i = 0; i < n_; ++i) {
     const CommandSlot& sl = transport_.slot(i);
+    if (d > 0) {
+      collect_playout_locked(k, i, sl, hold);
+      continue;
+    }
     if (!detector_.live(i) || !sl.has || (!hold && sl.cmd.step != k)) {
       commands_[i] = core::Command{};  // lost (motors stopped), nothing yet, or interrupted
       ++loss_[i].missing;
@@ -115,6 +120,37 @@ void SimNode::collect_locked(std::uint64_t k) {
       stats_.command_age(i, age);
       if (age > 0) ++loss_[i].late;
     }
+  }
+}
+
+// Playout: step k integrates the answer to state k - D (none before step D:
+// no command can be meant for those). Real time holds the newest answer to a
+// state <= k - D when that one is late or lost; the command age is counted
+// from the step it was meant for (0: on time).
+void SimNode::collect_playout_locked(std::uint64_t k, std::size_t i, const CommandSlot& sl, bool hold) {
+  const std::uint64_t d = o_.playout_steps;
+  commands_[i] = core::Command{};
+  if (!detector_.live(i)) {
+    ++loss_[i].missing;
+    return;
+  }
+  if (k < d) return;
+  const std::uint64_t target = k - d;
+  const dds::msg::Command* c = sl.played(target);
+  if (!c && hold && sl.has && sl.cmd.step <= target) c = &sl.cmd;  // later than the ring reaches
+  if (!c || (!hold && c->step != target)) {
+    ++loss_[i].missing;
+    return;
+  }
+  if (sl.has && sl.cmd.step != last_used_[i]) {
+    last_used_[i] = sl.cmd.step;
+    stats_.round_trip(sl.cmd.step, i, sl.recv_ns - sl.cmd.state_stamp_ns);
+  }
+  commands_[i] = wire::from_msg(*c);
+  if (hold) {
+    const std::uint64_t age = target - c->step;
+    stats_.command_age(i, age);
+    if (age > 0) ++loss_[i].late;
   }
 }
 

@@ -39,6 +39,10 @@ struct SimOptions {
   double start_timeout_s = 60.0;
   int step_timeout_ms = 2000;
   double log_hz = 0.0;  ///< 0: the scenario's (thinned for large N, as in process)
+  /// Playout delay D: step k integrates the command answering state k - D
+  /// (the agents predict over it: kairos-agent --playout-steps, the same
+  /// number). 0: lockstep integrates state k's answer, real time the newest.
+  std::uint64_t playout_steps = 0;
   std::string latency_out;  ///< lockstep: CSV step,vehicle,rtt_ns of every answered vehicle-step (kairos-bench)
 };
 
@@ -65,6 +69,7 @@ class SimNode {
   /// Commands for step k from the slots (locked): lockstep takes step k's
   /// answers only, real time holds each vehicle's newest command.
   void collect_locked(std::uint64_t k);
+  void collect_playout_locked(std::uint64_t k, std::size_t i, const CommandSlot& sl, bool hold);
   /// Records step k and integrates to k + 1, sending state k + 1 first.
   void advance(std::uint64_t k);
   /// Feeds the transport's answers and liveliness to the detector; names and

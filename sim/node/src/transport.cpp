@@ -33,8 +33,11 @@ const char* phase_name(std::uint8_t p) {
 }
 }  // namespace
 
-Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope)
+Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
+                     std::uint64_t playout_steps)
     : n_(vehicles), domain_(domain), dt_s_(dt_s), envelope_(envelope), slots_(vehicles), agents_(vehicles), awaiting_(vehicles, 0) {
+  if (playout_steps > 0)
+    for (auto& sl : slots_) sl.playout.resize(playout_steps + kPlayoutSlack);
   dds::ParticipantOptions po;
   po.name = "kairos-sim";
   p_ = dds::make_participant(vendor, domain, po);

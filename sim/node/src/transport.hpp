@@ -24,7 +24,9 @@ class Transport {
   static constexpr std::uint64_t kNoStep = ~0ull;
 
   /// Commands outside `envelope` are rejected (command_slot.hpp).
-  Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope);
+  /// playout_steps > 0: every slot keeps a playout ring (command_slot.hpp).
+  Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
+            std::uint64_t playout_steps = 0);
   ~Transport();
   Transport(const Transport&) = delete;
   Transport& operator=(const Transport&) = delete;
