@@ -8,7 +8,7 @@ endif()
 add_executable(test_system_distributed test_distributed.cpp)
 target_link_libraries(test_system_distributed PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(test_system_distributed PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-kairos_reserve_domains(_system_domains 11)
+kairos_reserve_domains(_system_domains 12)
 target_compile_definitions(test_system_distributed PRIVATE
   KAIROS_TEST_DOMAIN_BASE=${_system_domains}
   KAIROS_SIM_BIN="$<TARGET_FILE:kairos-sim>"

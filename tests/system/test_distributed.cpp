@@ -1,7 +1,7 @@
 // The distributed run, process by process (not via the launcher): kairos-sim +
 // kairos-planner + 2 kairos-agent on catch.yaml. Lockstep must reproduce the
 // in-process trajectory.csv byte for byte, on every vendor and across vendors.
-// Each test uses its own DDS domain, KAIROS_TEST_DOMAIN_BASE + 0..10 (reserved
+// Each test uses its own DDS domain, KAIROS_TEST_DOMAIN_BASE + 0..11 (reserved
 // for this binary by tests/system/CMakeLists.txt), so that ctest may run them in parallel.
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ namespace {
 
 const std::string kCatch = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
 constexpr auto kTimeout = std::chrono::seconds(120);
-// The domain of test number `offset` (0..10, one per test).
+// The domain of test number `offset` (0..11, one per test).
 int domain(int offset) { return KAIROS_TEST_DOMAIN_BASE + offset; }
 
 struct RunResult {
@@ -237,14 +237,21 @@ TEST(SystemFaults, HungAgentIsLostAfterTheStepTimeout) {
 }
 
 // Realtime at 2x: transport latency in the loop; still a catch at t_b and a
-// run that meets every criterion. It depends on the scheduler keeping a
-// 2 kHz pace (label retry, tests/system/CMakeLists.txt); lockstep is the
-// deterministic check.
+// run that meets every criterion. On a loaded host the sim's catch-up bursts
+// (up to 5 ms of wall clock, 10 steps at rate 2) and the agents' scheduling
+// delays age a held command by up to ~50 steps: without a playout delay the
+// loop (rate loop ~130 rad/s) then diverged on the circle in 3 of 4 suite
+// runs. A playout of kPlayoutSteps (10 ms of wall clock) makes that delay
+// fixed and known, and the agents predict over it. It still depends on the
+// scheduler keeping a 2 kHz pace (label retry, tests/system/CMakeLists.txt);
+// lockstep is the deterministic check.
+constexpr const char* kPlayoutSteps = "20";
 TEST(SystemRealtime, CatchAtTwiceRealTime) {
   RunSpec s;
   s.name = "realtime-cyclone";
   s.domain = domain(6);
-  s.sim_extra = {"--mode", "realtime", "--rate", "2"};
+  s.sim_extra = {"--mode", "realtime", "--rate", "2", "--playout-steps", kPlayoutSteps};
+  s.agent_extra = {{"--playout-steps", kPlayoutSteps}, {"--playout-steps", kPlayoutSteps}};
   const RunResult r = run_distributed(s);
   EXPECT_EQ(r.sim.exit_code, 0) << describe(r);
   for (const auto& a : r.agents) EXPECT_EQ(a.exit_code, 0) << describe(r);
@@ -259,6 +266,31 @@ TEST(SystemRealtime, CatchAtTwiceRealTime) {
     EXPECT_TRUE(v.contains("command_age_p99_steps"));
     ASSERT_TRUE(v["arrival_error_m"].is_number()) << v.dump();
     EXPECT_LE(v["arrival_error_m"].get<double>(), 0.005) << v.dump() << " realtime_overruns " << m["realtime_overruns"];
+  }
+}
+
+// A 40-step playout (a 40 ms loop delay, as 20 ms one-way at real time) in
+// lockstep, so deterministic: the sim integrates each answer 40 steps after
+// its state, the agents predict over those steps. Measured 1.67 / 1.32 mm at
+// t_b (1.53 / 1.38 with no delay), RMS after t_b 1.27 / 1.14 mm: the
+// scenario's criteria (5 mm) hold.
+TEST(SystemLockstep, CatchHoldsOverAFortyStepPlayoutDelay) {
+  RunSpec s;
+  s.name = "lockstep-playout40";
+  s.domain = domain(11);
+  s.sim_extra = {"--playout-steps", "40"};
+  s.agent_extra = {{"--playout-steps", "40"}, {"--playout-steps", "40"}};
+  const RunResult r = run_distributed(s);
+  ASSERT_FALSE(r.sim.timed_out) << describe(r);
+  EXPECT_EQ(r.sim.exit_code, 0) << describe(r);
+  const auto m = read_json(r.dir + "/metrics.json");
+  ASSERT_TRUE(m.is_object()) << describe(r);
+  EXPECT_EQ(m["success"], true) << m.dump(2);
+  for (const auto& v : m["vehicles"]) {
+    ASSERT_TRUE(v["arrival_error_m"].is_number()) << v.dump();
+    EXPECT_LE(v["arrival_error_m"].get<double>(), 0.005) << v.dump();
+    EXPECT_LE(v["rms_error_after_tb_m"].get<double>(), 0.005) << v.dump();
+    EXPECT_EQ(v["missing_commands"], 0);
   }
 }
 
