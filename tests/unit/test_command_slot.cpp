@@ -167,4 +167,26 @@ TEST(CommandEnvelope, PhysicalBoundWidenedByDeclaredLimits) {
   EXPECT_FALSE(kairos::sim_node::within(e, command(0, 0, 1e4)));
 }
 
+// Playout: every valid command keeps its place by the step it answers, also
+// one overtaken by a newer step (the newest still answers); played(s) is the
+// newest answer to a state <= s, and a step the ring no longer holds is none.
+TEST(CommandSlot, PlayoutRingKeepsEveryValidAnswerByItsStep) {
+  CommandSlot s = pinned();
+  s.playout.resize(4);
+  EXPECT_EQ(offer(s, 3, command(3, 5, 1.0), 100), Offer::kAnswer);
+  EXPECT_EQ(offer(s, 3, command(3, 7, 3.0), 110), Offer::kAnswer);
+  EXPECT_EQ(offer(s, 3, command(3, 6, 2.0), 120), Offer::kOlder);  // reordered on the wire
+  EXPECT_EQ(offer(s, 3, command(3, 8, 1e9), 130), Offer::kRejected);  // never played
+  EXPECT_EQ(offer(s, 3, command(3, 8, 4.0), 140, writer(9)), Offer::kForeign);  // never played
+  EXPECT_EQ(s.cmd.step, 7u);
+  ASSERT_NE(s.played(6), nullptr);
+  EXPECT_EQ(s.played(6)->thrust_n, 2.0);
+  EXPECT_EQ(s.played(5)->thrust_n, 1.0);
+  EXPECT_EQ(s.played(9)->thrust_n, 3.0);  // 8 never came: the newest before it
+  EXPECT_EQ(s.played(4), nullptr);
+  EXPECT_EQ(offer(s, 3, command(3, 9, 5.0), 150), Offer::kAnswer);  // 9 % 4 == 5 % 4: replaces step 5
+  EXPECT_EQ(s.played(5), nullptr);
+  EXPECT_EQ(s.played(9)->thrust_n, 5.0);
+}
+
 }  // namespace

@@ -51,7 +51,11 @@ AgentNode::AgentNode(AgentOptions o, const std::atomic<bool>& stop) : o_(std::mo
   plan_r_ = dds::topics::kPlan.reader(*p_);
   cmd_w_ = dds::topics::vehicle_command(o_.id).writer(*p_);
   if (o_.playout_steps > 0) predictor_ = std::make_unique<DelayPredictor>(o_.playout_steps, o_.dt_s);
-  state_r_ = dds::topics::vehicle_state(o_.id).reader(*p_);
+  // With a playout, best effort (as the sim's command reader, transport.cpp): a lost state is skipped, not
+  // waited for behind a repair that takes a round trip.
+  const auto state_topic = dds::topics::vehicle_state(o_.id);
+  state_r_ = o_.playout_steps > 0 ? dds::Topic<msg::VehicleState>{state_topic.name, dds::QosProfile::Swarm}.reader(*p_)
+                                  : state_topic.reader(*p_);
 }
 
 void AgentNode::publish_status(std::uint8_t phase, const std::string& note) {

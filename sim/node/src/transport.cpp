@@ -49,7 +49,13 @@ Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, doubl
   for (std::size_t i = 0; i < n_; ++i) {
     const auto id = static_cast<std::uint32_t>(i);
     state_w_.push_back(dds::topics::vehicle_state(id).writer(*p_));
-    cmd_r_.push_back(dds::topics::vehicle_command(id).reader(*p_));
+    // With a playout the command reader is best effort (the Swarm profile: keep-last 1, volatile; it matches
+    // the agents' reliable writers): a reliable reader holds every later command back until a lost one is
+    // repaired, a round trip or more, which over a 20 ms link aged commands by 60+ steps at 5 % loss. The
+    // playout ring and the hold rule absorb a lost command instead.
+    const auto topic = dds::topics::vehicle_command(id);
+    cmd_r_.push_back(playout_steps > 0 ? dds::Topic<msg::Command>{topic.name, dds::QosProfile::Swarm}.reader(*p_)
+                                       : topic.reader(*p_));
   }
   for (std::size_t i = 0; i < n_; ++i) {
     cmd_r_[i].on_data([this, i] {
