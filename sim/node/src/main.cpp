@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
                  "step,vehicle,rtt_ns to this file at the end (kairos-bench latency)");
   app.add_option("--playout-steps", o.playout_steps,
                  "playout delay: step k integrates the command answering state k - N, so network jitter up to N steps "
-                 "becomes a fixed, known delay (give the agents the same --playout-steps; default 0: none)")
+                 "becomes a fixed, known delay (give the agents the same --playout-steps; default 0: none); realtime: a held "
+                 "command more than 32 steps past its playout step gives thrust only, no torque")
       ->check(CLI::Range(0, 10000));
   app.add_option("--log-hz", o.log_hz, "trajectory.csv rows per simulated second (default: the scenario's, thinned for N > 16)")
       ->check(node::finite_positive());

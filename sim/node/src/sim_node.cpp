@@ -22,6 +22,10 @@ namespace {
 constexpr std::int64_t kDeathGraceNs = 300'000'000;
 constexpr std::int64_t kResendNs = 100'000'000;  // lockstep: re-send an unanswered state after this
 constexpr std::int64_t kMaxWaitNs = 20'000'000;  // every wait re-checks stop and the losses this often
+// Playout, real time: a held command older than its playout step by more than
+// this gives thrust only (collect_playout_locked). Loaded-host runs at rate 2
+// see ages beyond the playout of at most 13-31 steps, outages 100+ steps.
+constexpr std::uint64_t kStaleTorqueSteps = 32;
 
 loss::LossPolicy loss_policy(int step_timeout_ms) {
   loss::LossPolicy p;
@@ -151,6 +155,10 @@ void SimNode::collect_playout_locked(std::uint64_t k, std::size_t i, const Comma
     const std::uint64_t age = target - c->step;
     stats_.command_age(i, age);
     if (age > 0) ++loss_[i].late;
+    // A command this stale is from before an outage of its agent (a process
+    // descheduled for tens of ms): its torque, held, would spin the airframe up
+    // for the whole outage; without it the body rates only stay as they were.
+    if (age > kStaleTorqueSteps) commands_[i].torque_b.setZero();
   }
 }
 
