@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
                    opt.out_dir.c_str(), std::strerror(errno));
       return node::kExitUsage;
     }
+    if (cli.inprocess && cli.dist.playout_steps > 0) {
+      std::fprintf(stderr, "kairos: --playout-steps is for DDS runs (in process there is no network delay); drop one of the two\n");
+      return node::kExitUsage;
+    }
     if (cli.inprocess) {
       const int rc = launch::run_inprocess(s, opt, g_stop);
       launch::print_summary(opt.out_dir);
