@@ -27,6 +27,7 @@ target_compile_definitions(kairos_node_common PRIVATE KAIROS_DATA_RELDIR="${_kai
 # The data in the build tree, where build/bin/<exe> looks for it.
 get_filename_component(KAIROS_BUILD_DATADIR ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${_kairos_data_rel} ABSOLUTE)
 configure_file(${PROJECT_SOURCE_DIR}/tools/plot_run.py ${KAIROS_BUILD_DATADIR}/plot_run.py COPYONLY)
+configure_file(${PROJECT_SOURCE_DIR}/tools/plot_sweep.py ${KAIROS_BUILD_DATADIR}/plot_sweep.py COPYONLY)
 
 # --- executables, plugins, data ---------------------------------------------
 foreach(_t kairos kairos-sim kairos-agent kairos-planner kairos-dds-probe)
@@ -39,7 +40,7 @@ foreach(_v cyclone fastdds)
     install(TARGETS kairos-dds-${_v} LIBRARY DESTINATION ${KAIROS_INSTALL_PLUGINDIR})
   endif()
 endforeach()
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_run.py DESTINATION ${KAIROS_INSTALL_DATADIR})
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_run.py ${PROJECT_SOURCE_DIR}/tools/plot_sweep.py DESTINATION ${KAIROS_INSTALL_DATADIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${KAIROS_INSTALL_DATADIR}/scenarios
         FILES_MATCHING PATTERN "*.yaml")
 

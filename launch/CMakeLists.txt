@@ -1,12 +1,13 @@
 # The command line, parsed without exiting or printing to the terminal: shared
 # by the launcher and the fuzz target fuzz_cli.
-add_library(kairos_launch_cli STATIC src/cli.cpp)
+add_subdirectory(sweep)
+add_library(kairos_launch_cli STATIC src/cli.cpp src/sweep_cli.cpp)
 target_include_directories(kairos_launch_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(kairos_launch_cli PUBLIC kairos_scenario kairos_node_common CLI11::CLI11)
+target_link_libraries(kairos_launch_cli PUBLIC kairos_scenario kairos_sweep kairos_node_common CLI11::CLI11)
 kairos_warnings(kairos_launch_cli)
 
-add_executable(kairos src/main.cpp src/inprocess.cpp src/distributed.cpp src/supervisor.cpp)
-target_link_libraries(kairos PRIVATE kairos_launch_cli kairos_scenario kairos_pilot kairos_world kairos_record kairos_dds kairos_node_common kairos_mcap kairos_wire
+add_executable(kairos src/main.cpp src/inprocess.cpp src/distributed.cpp src/supervisor.cpp src/sweep_cmd.cpp)
+target_link_libraries(kairos PRIVATE kairos_launch_cli kairos_sweep kairos_scenario kairos_pilot kairos_world kairos_record kairos_dds kairos_node_common kairos_mcap kairos_wire
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 kairos_warnings(kairos)
 # `kairos run` starts these from its own directory.

@@ -37,7 +37,11 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
   run->add_option("--fault", c.faults, "test hook: ID:SPEC passes --fault SPEC to agent ID (e.g. 1:hang-at-step:2000)");
   run->add_option("--timeout-s", dist.timeout_s, "bound on the whole run [s] (default: derived from the scenario)");
   run->add_flag("--no-plot", no_plot, "do not render plot.png");
+  run->add_option("--delay-steps", opt.delay_steps, "--inprocess: commands computed at step k applied at k + D (default 0)")
+      ->check(CLI::Range(0, 100000));
   run->add_flag("--record", opt.record, "write run.mcap (MCAP, opens in Foxglove) in the run directory; --inprocess only for now");
+  CLI::App* sweep = app.add_subcommand("sweep", "Monte Carlo robustness sweep of a scenario's controller, in process");
+  add_sweep_options(*sweep, c.sweep_cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -56,6 +60,7 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
     }
   }
   opt.plot = !no_plot;
+  c.sweep = sweep->parsed();
   return c;
 }
 

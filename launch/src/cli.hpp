@@ -11,6 +11,7 @@
 
 #include "distributed.hpp"
 #include "inprocess.hpp"
+#include "sweep_cli.hpp"
 
 namespace kairos::launch {
 
@@ -21,9 +22,11 @@ struct Cli {
   bool inprocess = false;
   std::string only, domain_text;  ///< checked against the run by apply_run_flags
   std::vector<std::string> faults;
+  bool sweep = false;  ///< `kairos sweep` (its options in sweep_cli) rather than `kairos run`
+  SweepCli sweep_cli;
 };
 
-/// `kairos run ...` -> the options, or the exit code main() returns at once:
+/// `kairos run ...` or `kairos sweep ...` -> the options, or the exit code main() returns at once:
 /// 0 after --help (help on `out`), kExitUsage after a bad command line (the
 /// message on `err`). opt.plot is set; opt.progress is left to the caller.
 std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostream& out, std::ostream& err);

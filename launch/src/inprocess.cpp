@@ -17,6 +17,7 @@
 #include "kairos/mcap/kairos_recording.hpp"
 #include "kairos/record/metrics_json.hpp"
 #include "kairos/record/recorder.hpp"
+#include "kairos/sweep/command_delay.hpp"
 #include "kairos/wire/wire.hpp"
 #include "kairos/world/world.hpp"
 
@@ -32,14 +33,21 @@ RunSetup resolve(const scenario::Scenario& s, const RunOptions& o) {
 }
 
 bool render_plot(const std::string& dir) {
-  const char* py_env = std::getenv("KAIROS_PYTHON");
   const char* script_env = std::getenv("KAIROS_PLOT_SCRIPT");
+  return run_plot_script(script_env ? script_env : node::data_dir() + "/plot_run.py", {dir}, "plot.png");
+}
+
+bool run_plot_script(const std::string& script_arg, const std::vector<std::string>& args, const std::string& product) {
+  const char* py_env = std::getenv("KAIROS_PYTHON");
   const std::string py = py_env ? py_env : "/usr/bin/python3";
-  const std::string script = script_env ? script_env : node::data_dir() + "/plot_run.py";
+  const std::string script = script_arg.find('/') == std::string::npos ? node::data_dir() + "/" + script_arg : script_arg;
+  std::vector<const char*> argv{py.c_str(), script.c_str()};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid < 0) return false;
   if (pid == 0) {
-    execl(py.c_str(), py.c_str(), script.c_str(), dir.c_str(), static_cast<char*>(nullptr));
+    execv(py.c_str(), const_cast<char* const*>(argv.data()));
     _exit(127);
   }
   int status = 0;
@@ -48,15 +56,16 @@ bool render_plot(const std::string& dir) {
     const pid_t r = waitpid(pid, &status, WNOHANG);
     if (r == pid) {
       if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
-      std::fprintf(stderr, "kairos: warning: plot.png not written (%s %s failed; install python3-matplotlib: scripts/setup-deps.sh)\n",
-                   py.c_str(), script.c_str());
+      std::fprintf(stderr, "kairos: warning: %s not written (%s %s failed; install python3-matplotlib: scripts/setup-deps.sh)\n",
+                   product.c_str(), py.c_str(), script.c_str());
       return false;
     }
     usleep(100000);
   }
   kill(pid, SIGKILL);
   waitpid(pid, &status, 0);
-  std::fprintf(stderr, "kairos: warning: plotting took over 120 s and was stopped; the data in %s is complete\n", dir.c_str());
+  std::fprintf(stderr, "kairos: warning: plotting took over 120 s and was stopped; %s not written, the data is complete\n",
+               product.c_str());
   return false;
 }
 
@@ -88,6 +97,7 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
 
   std::vector<core::VehicleState> truth(rs.agents);
   std::vector<core::Command> commands(rs.agents);
+  sweep::CommandDelay delay(rs.agents, o.delay_steps);
   const auto t_start = std::chrono::steady_clock::now();
   auto t_progress = t_start;
   record::ExitReason exit_reason = record::ExitReason::kCompleted;
@@ -114,7 +124,7 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
         for (std::size_t c = 0; c < wire::swarm_chunks(rs.agents); ++c)
           mcap_out->swarm(wire::to_swarm_chunk(static_cast<std::uint32_t>(c), k, t, truth), t_ns, t_ns);
     }
-    if (k < rs.steps) world.step(commands);
+    if (k < rs.steps) world.step(delay.apply(commands));
     if (o.progress && (k & 1023) == 0) {
       const auto now = std::chrono::steady_clock::now();
       if (now - t_progress > std::chrono::seconds(2)) {

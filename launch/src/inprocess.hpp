@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "kairos/scenario/scenario.hpp"
 
@@ -19,6 +20,7 @@ struct RunOptions {
   bool plot = true;
   bool progress = false;       ///< progress line on stderr
   bool record = false;         ///< write run.mcap: every kairos topic, stamped with sim time
+  std::uint64_t delay_steps = 0;  ///< commands computed at step k are integrated at step k + D
 };
 
 /// Resolved run parameters shared by every mode.
@@ -36,5 +38,9 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
 /// Renders plot.png in `dir` with Debian's python3 + matplotlib; false (with
 /// a one-line warning on stderr) when that is not possible. Data is never touched.
 bool render_plot(const std::string& dir);
+
+/// Runs `python3 DATA_DIR/script args...` (bounded to 120 s); false, with a
+/// one-line warning naming `product`, when it cannot.
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args, const std::string& product);
 
 }  // namespace kairos::launch

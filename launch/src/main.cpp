@@ -17,6 +17,7 @@
 #include "kairos/node/common.hpp"
 #include "kairos/node/exit_codes.hpp"
 #include "kairos/scenario/scenario.hpp"
+#include "sweep_cmd.hpp"
 
 namespace {
 
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   try {
+    if (cli.sweep) return launch::run_sweep(cli.sweep_cli, g_stop);
     const scenario::Scenario s = scenario::load(scenario_path);
     if (opt.out_dir.empty()) opt.out_dir = "runs/" + s.name;
     if (!kairos::node::make_dirs(opt.out_dir)) {
@@ -52,6 +54,10 @@ int main(int argc, char** argv) {
       const int rc = launch::run_inprocess(s, opt, g_stop);
       launch::print_summary(opt.out_dir);
       return rc;
+    }
+    if (opt.delay_steps) {
+      std::fprintf(stderr, "kairos: --delay-steps needs --inprocess (a DDS run's delay is the network's)\n");
+      return node::kExitUsage;
     }
     if (opt.record) {
       std::fprintf(stderr, "kairos: --record needs --inprocess (recording a DDS run is not implemented yet)\n");
