@@ -7,3 +7,13 @@ target_compile_definitions(test_inprocess_runs PRIVATE KAIROS_BIN="$<TARGET_FILE
 add_dependencies(test_inprocess_runs kairos)
 kairos_warnings(test_inprocess_runs)
 gtest_discover_tests(test_inprocess_runs PROPERTIES LABELS "inprocess" TIMEOUT 300)
+
+# `kairos sweep` end to end (small sweeps), and its case runner against `kairos run`.
+add_executable(test_sweep_runs test_sweep_runs.cpp)
+target_link_libraries(test_sweep_runs PRIVATE GTest::gtest_main kairos_sweep nlohmann_json::nlohmann_json)
+target_include_directories(test_sweep_runs PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_sweep_runs PRIVATE KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(test_sweep_runs kairos)
+kairos_warnings(test_sweep_runs)
+gtest_discover_tests(test_sweep_runs PROPERTIES LABELS "inprocess" TIMEOUT 300)

@@ -102,8 +102,10 @@ Eigen::Vector3d spawn_centre(const scenario::Scenario& s) {
 Eigen::Matrix3d scale_principal_inertia(const Eigen::Matrix3d& j, const Eigen::Vector3d& scale) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(j);
   const Eigen::Matrix3d& r = es.eigenvectors();
-  const Eigen::Matrix3d out = r * es.eigenvalues().cwiseProduct(scale).asDiagonal() * r.transpose();
-  return 0.5 * (out + out.transpose());  // exactly symmetric
+  // J plus the change, so that a scale of 1 gives J back bit for bit.
+  const Eigen::Vector3d change = es.eigenvalues().cwiseProduct(scale - Eigen::Vector3d::Ones());
+  const Eigen::Matrix3d d = r * change.asDiagonal() * r.transpose();
+  return j + 0.5 * (d + d.transpose());  // exactly symmetric
 }
 
 std::vector<Case> sample_cases(const scenario::Scenario& s, const Options& o) {

@@ -72,7 +72,8 @@ std::vector<Case> sample_cases(const scenario::Scenario& s, const Options& o);
 Eigen::Vector3d spawn_centre(const scenario::Scenario& s);
 
 /// J' = R diag(scale) diag(lambda) R^T for J = R diag(lambda) R^T (lambda
-/// ascending): each principal moment scaled, the principal axes kept.
+/// ascending): each principal moment scaled, the principal axes kept; a
+/// scale of ones returns J exactly.
 Eigen::Matrix3d scale_principal_inertia(const Eigen::Matrix3d& j, const Eigen::Vector3d& scale);
 
 struct CaseResult {
