@@ -118,16 +118,22 @@ int run_sweep(SweepCli& c, const std::atomic<bool>& stop) {
     const sweep::Case& k = cases[i];
     const sweep::CaseResult& r = results[i];
     if (r.criteria_met) continue;
-    std::printf("case %zu (%s): mass x%.3f, inertia x(%.3f %.3f %.3f), start %.2f m from the centre: %s\n", i,
-                k.kind.c_str(), k.mass_scale, k.inertia_scale.x(), k.inertia_scale.y(), k.inertia_scale.z(),
-                (k.ic.position_w_m - sweep::spawn_centre(s)).norm(),
-                r.diverged ? ("DIVERGED at " + std::to_string(r.diverged_at_s) + " s: " + r.why).c_str()
-                           : r.criteria_failure.c_str());
+    char verdict[256];
+    if (r.diverged)
+      std::snprintf(verdict, sizeof verdict, "DIVERGED at %.3f s: %s", r.diverged_at_s, r.why.c_str());
+    else
+      std::snprintf(verdict, sizeof verdict, "%s", r.criteria_failure.c_str());
+    std::printf("case %zu (%s): mass x%.3f, inertia x(%.3f %.3f %.3f), start %.2f m from the centre, yaw %.0f deg: %s\n",
+                i, k.kind.c_str(), k.mass_scale, k.inertia_scale.x(), k.inertia_scale.y(), k.inertia_scale.z(),
+                (k.ic.position_w_m - sweep::spawn_centre(s)).norm(), k.ic.yaw_deg, verdict);
   }
-  std::printf("%s: %zu cases (%s), %zu diverged, %zu failed the scenario's criteria; worst e(t_b) %.3f mm (case %zu), "
-              "worst RMS after t_b %.3f mm (case %zu); %.1f s on %zu threads; %s\n",
-              s.name.c_str(), n, c.opt.controller.c_str(), sum.diverged, sum.criteria_failed, 1e3 * sum.worst_e_tb_m,
-              sum.worst_e_tb_case, 1e3 * sum.worst_rms_after_tb_m, sum.worst_rms_case, wall_s, jobs, json_path.c_str());
+  char worst[160] = "no case held to judge worst figures over";
+  if (!std::isnan(sum.worst_e_tb_m))
+    std::snprintf(worst, sizeof worst, "worst e(t_b) %.3f mm (case %zu), worst RMS after t_b %.3f mm (case %zu)",
+                  1e3 * sum.worst_e_tb_m, sum.worst_e_tb_case, 1e3 * sum.worst_rms_after_tb_m, sum.worst_rms_case);
+  std::printf("%s: %zu cases (%s), %zu diverged, %zu failed the scenario's criteria; %s; %.1f s on %zu threads; %s\n",
+              s.name.c_str(), n, c.opt.controller.c_str(), sum.diverged, sum.criteria_failed, worst, wall_s, jobs,
+              json_path.c_str());
   return sum.passed() ? node::kExitOk : node::kExitCriteria;
 }
 
