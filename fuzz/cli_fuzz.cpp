@@ -5,6 +5,7 @@
 //    error is exit code 3 with a message, --help is 0 with the help text; an
 //    accepted command line has every value in its documented range (finite
 //    positive rates, a domain 0-232, fault and --only ids below the agent count).
+//  * `kairos sweep ...`: the same, its values in their ranges.
 //  * kairos-agent's --fault SPEC (agent_node::parse_fault): never throws;
 //    an accepted spec is "none"/"" or KIND:K.
 #include <cmath>
@@ -45,6 +46,14 @@ void launcher(std::size_t agents, const std::string& words) {
     return;
   }
   launch::Cli& c = std::get<launch::Cli>(parsed);
+  if (c.sweep) {  // `kairos sweep ...`: every value in its documented range
+    const launch::SweepCli& w = c.sweep_cli;
+    expect(w.opt.cases >= 4 && w.opt.cases <= 1000000, "--cases out of range accepted");
+    expect(w.opt.mass_spread >= 0.0 && w.opt.mass_spread <= 0.9, "--mass-spread outside 0-0.9 accepted");
+    expect(w.opt.inertia_spread >= 0.0 && w.opt.inertia_spread <= 0.9, "--inertia-spread outside 0-0.9 accepted");
+    expect(w.jobs <= 4096, "--jobs out of range accepted");
+    return;
+  }
   expect(c.opt.agents == 0 || (c.opt.agents >= 1 && c.opt.agents <= 100000), "--agents out of range accepted");
   expect(c.opt.log_hz == 0.0 || (std::isfinite(c.opt.log_hz) && c.opt.log_hz > 0.0), "--log-hz not finite positive");
   expect(std::isfinite(c.dist.rate) && c.dist.rate > 0.0, "--rate not finite positive");

@@ -64,7 +64,22 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
   return c;
 }
 
+namespace {
+
+std::string apply_run_flags_quoted(Cli& c, std::size_t agents);
+
+}  // namespace
+
 std::string apply_run_flags(Cli& c, std::size_t agents) {
+  std::string e = apply_run_flags_quoted(c, agents);
+  for (char& ch : e)  // the messages quote the user's words: one line whatever they hold
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = ' ';
+  return e;
+}
+
+namespace {
+
+std::string apply_run_flags_quoted(Cli& c, std::size_t agents) {
   DistributedOptions& dist = c.dist;
   if (!c.domain_text.empty()) {
     std::size_t used = 0;
@@ -97,6 +112,8 @@ std::string apply_run_flags(Cli& c, std::size_t agents) {
   }
   return "";
 }
+
+}  // namespace
 
 std::string parse_only(const std::string& spec, std::size_t n, DistributedOptions& d) {
   d.only_set = true;
