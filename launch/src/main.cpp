@@ -1,5 +1,6 @@
 // `kairos`: the launcher. `kairos run SCENARIO` runs a scenario and writes a
-// run directory (metrics.json, trajectory.csv, plot.png, logs).
+// run directory (metrics.json, trajectory.csv, plot.png, logs); `kairos sweep
+// SCENARIO` flies its robustness sweep (sweep_cmd.hpp).
 #include <signal.h>
 #include <unistd.h>
 
