@@ -42,6 +42,10 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
   run->add_option("--timeout-s", dist.timeout_s, "bound on the whole run [s] (default: derived from the scenario)");
   run->add_flag("--no-plot", no_plot, "do not render plot.png");
   run->add_flag("--record", opt.record, "write run.mcap (MCAP, opens in Foxglove) in the run directory: in process directly, else by kairos-record");
+  run->add_option("--delay-steps", opt.delay_steps, "--inprocess: commands computed at step k applied at k + D (default 0)")
+      ->check(CLI::Range(0, 100000));
+  CLI::App* sweep = app.add_subcommand("sweep", "Monte Carlo robustness sweep of a scenario's controller, in process");
+  add_sweep_options(*sweep, c.sweep_cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -60,10 +64,26 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
     }
   }
   opt.plot = !no_plot;
+  c.sweep = sweep->parsed();
   return c;
 }
 
+namespace {
+
+std::string apply_run_flags_quoted(Cli& c, std::size_t agents);
+
+}  // namespace
+
 std::string apply_run_flags(Cli& c, std::size_t agents) {
+  std::string e = apply_run_flags_quoted(c, agents);
+  for (char& ch : e)  // the messages quote the user's words: one line whatever they hold
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = ' ';
+  return e;
+}
+
+namespace {
+
+std::string apply_run_flags_quoted(Cli& c, std::size_t agents) {
   DistributedOptions& dist = c.dist;
   if (!c.domain_text.empty()) {
     std::size_t used = 0;
@@ -96,6 +116,8 @@ std::string apply_run_flags(Cli& c, std::size_t agents) {
   }
   return "";
 }
+
+}  // namespace
 
 std::string parse_only(const std::string& spec, std::size_t n, DistributedOptions& d) {
   d.only_set = true;

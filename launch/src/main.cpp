@@ -1,5 +1,6 @@
 // `kairos`: the launcher. `kairos run SCENARIO` runs a scenario and writes a
-// run directory (metrics.json, trajectory.csv, plot.png, logs).
+// run directory (metrics.json, trajectory.csv, plot.png, logs); `kairos sweep
+// SCENARIO` flies its robustness sweep (sweep_cmd.hpp).
 #include <signal.h>
 #include <unistd.h>
 
@@ -17,6 +18,7 @@
 #include "kairos/node/common.hpp"
 #include "kairos/node/exit_codes.hpp"
 #include "kairos/scenario/scenario.hpp"
+#include "sweep_cmd.hpp"
 
 namespace {
 
@@ -41,15 +43,20 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   try {
+    if (cli.sweep) return launch::run_sweep(cli.sweep_cli, g_stop);
+    if (cli.inprocess && cli.dist.playout_steps > 0) {
+      std::fprintf(stderr, "kairos: --playout-steps is for DDS runs (in process there is no network delay); drop one of the two\n");
+      return node::kExitUsage;
+    }
+    if (!cli.inprocess && opt.delay_steps) {
+      std::fprintf(stderr, "kairos: --delay-steps needs --inprocess (over DDS use --playout-steps; the delay is the network's)\n");
+      return node::kExitUsage;
+    }
     const scenario::Scenario s = scenario::load(scenario_path);
     if (opt.out_dir.empty()) opt.out_dir = "runs/" + s.name;
     if (!kairos::node::make_dirs(opt.out_dir)) {
       std::fprintf(stderr, "kairos: cannot create run directory '%s': %s (choose another with --out)\n",
                    opt.out_dir.c_str(), std::strerror(errno));
-      return node::kExitUsage;
-    }
-    if (cli.inprocess && cli.dist.playout_steps > 0) {
-      std::fprintf(stderr, "kairos: --playout-steps is for DDS runs (in process there is no network delay); drop one of the two\n");
       return node::kExitUsage;
     }
     if (cli.inprocess) {
