@@ -30,7 +30,8 @@ noise:                 # white, zero mean; motion-capture class sensors
   attitude_rad: 0.0017   # 0.1 deg
   rate_radps: 0.005
 
-controller:            # model-free quaternion SMC + TBG (agent/control); no m, no J in here
+controller:            # which controller flies (kairos run --controller overrides it)
+  type: smc_tbg        # smc_tbg: the paper's model-free quaternion SMC + TBG (the keys below, no m, no J); lee: Lee SE(3) (controller.lee)
   preset: catch        # start from agent/control/src/gains.cpp catch_gains(); keys below override
   u_filter_hz: 20.0    # u is low-passed before building T_d, q_d and u' (rejects sensor noise); 10 Hz loses the light airframes
   position:            # eqs (41)-(51), per axis
@@ -50,6 +51,14 @@ controller:            # model-free quaternion SMC + TBG (agent/control); no m, 
     switching: sat
     phi: 1.0           # [rad/s]
     tbg_s: 0.5         # attitude TBG window from t0 [s]
+  lee:                 # Lee, Leok, McClamroch SE(3) tracking + position integral (agent/control/lee.hpp)
+    mass_kg: 0.5       # the controller's BELIEF of the airframe (model-based), not the plant's
+    inertia_kgm2: [[5.8e-3, -1.2e-4, 2.0e-4], [-1.2e-4, 6.1e-3, -1.5e-4], [2.0e-4, -1.5e-4, 1.0e-2]]
+    kx: 54.0           # [N/m]    triple pole at -6 rad/s on 0.5 kg: kv = 3 m l, kx = 3 m l^2, ki = m l^3
+    kv: 9.0            # [N s/m]
+    ki: 108.0          # [N/(m s)] position integral (0: the paper's controller)
+    kr: [5.2, 5.5, 9.0]      # [N m/rad]   ~30 rad/s on the nominal inertia
+    kw: [0.31, 0.33, 0.54]   # [N m s/rad] damping 0.9
 
 mission:
   type: catch

@@ -25,6 +25,8 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
   run->add_option("--log-hz", opt.log_hz, "trajectory.csv rows per simulated second (default: the scenario's; thinned for N > 16)")
       ->check(node::finite_positive());
   run->add_flag("--inprocess", c.inprocess, "plant, plan and controllers in this one process (no DDS)");
+  run->add_option("--controller", c.controller, "smc_tbg (the paper's SMC + TBG) or lee (Lee SE(3)); overrides the scenario's controller.type")
+      ->check(CLI::IsMember({"smc_tbg", "lee"}));
   run->add_option("--mode", dist.mode, "lockstep (deterministic, default) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   run->add_option("--rate", dist.rate, "realtime: sim seconds per wall second (default 1)")->check(node::finite_positive());

@@ -21,6 +21,7 @@ struct Cli {
   bool inprocess = false;
   std::string only, domain_text;  ///< checked against the run by apply_run_flags
   std::vector<std::string> faults;
+  std::string controller;  ///< --controller: smc_tbg | lee, overrides the scenario ("" = the scenario's)
 };
 
 /// `kairos run ...` -> the options, or the exit code main() returns at once:

@@ -111,6 +111,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       const auto c = common(vendor(d.dds_agents));
       a.insert(a.end(), c.begin(), c.end());
       if (d.faults.count(i)) a.insert(a.end(), {"--fault", d.faults.at(i)});
+      if (!d.controller.empty()) a.insert(a.end(), {"--controller", d.controller});
       agents.push_back(sup.spawn("agent-" + std::to_string(i), a, logs + "/agent-" + std::to_string(i) + ".log"));
     }
   } catch (const std::exception& e) {

@@ -41,7 +41,9 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   try {
-    const scenario::Scenario s = scenario::load(scenario_path);
+    scenario::Scenario s = scenario::load(scenario_path);
+    if (!cli.controller.empty()) s.controller.type = *control::parse_controller_type(cli.controller);
+    dist.controller = cli.controller;
     if (opt.out_dir.empty()) opt.out_dir = "runs/" + s.name;
     if (!kairos::node::make_dirs(opt.out_dir)) {
       std::fprintf(stderr, "kairos: cannot create run directory '%s': %s (choose another with --out)\n",

@@ -1,7 +1,10 @@
 // The agent's view (agent.hpp): the `controller:` section of a scenario file
-// -> control::ControllerParams. Units and meaning of every field:
-// agent/control/include/kairos/control/*.hpp.
+// -> control::ControllerConfig: `type` (smc_tbg | lee), the SMC's keys at the
+// top of the section, Lee's in `controller.lee`. Units and meaning of every
+// field: agent/control/include/kairos/control/*.hpp.
 #include "kairos/scenario/agent.hpp"
+
+#include <Eigen/Eigenvalues>
 
 #include "yaml_section.hpp"
 
@@ -13,10 +16,40 @@ control::Switching switching(Section& s, control::Switching fallback) {
   const std::string v = s.choice("switching", fallback == control::Switching::kSign ? "sgn" : "sat", {"sgn", "sat"});
   return v == "sgn" ? control::Switching::kSign : control::Switching::kSaturation;
 }
+
+void parse_lee_section(Section& c, control::LeeParams& L) {
+  Section lee = c.section("lee");
+  L.mass_kg = lee.positive("mass_kg", L.mass_kg);
+  L.inertia_kgm2 = lee.mat3("inertia_kgm2", L.inertia_kgm2);
+  {
+    const Eigen::Matrix3d& J = L.inertia_kgm2;
+    if (J != J.transpose()) lee.fail("inertia_kgm2", "must be symmetric (J(i,j) == J(j,i))");
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(J, Eigen::EigenvaluesOnly);
+    if (es.eigenvalues().minCoeff() <= 0.0) lee.fail("inertia_kgm2", "must be positive definite");
+  }
+  L.gravity_mps2 = lee.positive("gravity_mps2", L.gravity_mps2);
+  L.kx = lee.vec3("kx", L.kx);
+  L.kv = lee.vec3("kv", L.kv);
+  L.ki = lee.vec3("ki", L.ki);
+  L.kr = lee.vec3("kr", L.kr);
+  L.kw = lee.vec3("kw", L.kw);
+  if ((L.kx.array() <= 0).any() || (L.kv.array() <= 0).any()) lee.fail("kx", "kx and kv must be positive on every axis");
+  if ((L.ki.array() < 0).any()) lee.fail("ki", "ki must be >= 0 on every axis (0: no integral)");
+  if ((L.kr.array() <= 0).any() || (L.kw.array() <= 0).any()) lee.fail("kr", "kr and kw must be positive on every axis");
+  L.integral_max_ms = lee.positive("integral_max_ms", L.integral_max_ms);
+  L.thrust_max_n = lee.positive("thrust_max_n", L.thrust_max_n);
+  L.torque_max_nm = lee.vec3("torque_max_nm", L.torque_max_nm);
+  if ((L.torque_max_nm.array() <= 0).any()) lee.fail("torque_max_nm", "torque_max_nm must be positive on every axis");
+  L.omega_d_max = lee.positive("omega_d_max", L.omega_d_max);
+  lee.finish();
+}
 }  // namespace
 
-void parse_controller_section(Section& top, control::ControllerParams& p) {
+void parse_controller_section(Section& top, control::ControllerConfig& cfg) {
   Section c = top.section("controller");
+  cfg.type = *control::parse_controller_type(c.choice("type", "smc_tbg", {"smc_tbg", "lee"}));
+  parse_lee_section(c, cfg.lee);
+  control::ControllerParams& p = cfg.smc;
   const std::string preset = c.choice("preset", "catch", {"catch", "aggressive"});
   p = preset == "catch" ? control::catch_gains() : control::aggressive_gains();
 

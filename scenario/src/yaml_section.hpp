@@ -14,7 +14,7 @@
 #include "kairos/scenario/core.hpp"
 
 namespace kairos::control {
-struct ControllerParams;
+struct ControllerConfig;
 }
 
 namespace kairos::scenario {
@@ -65,6 +65,6 @@ void parse_document(const std::string& yaml_text, const std::string& name, Core&
 
 /// The view sections (sim.cpp, agent.cpp), shared with the whole-file parse.
 void parse_sim_sections(Section& top, SimScenario& s);
-void parse_controller_section(Section& top, control::ControllerParams& p);
+void parse_controller_section(Section& top, control::ControllerConfig& c);
 
 }  // namespace kairos::scenario::detail

@@ -69,8 +69,10 @@ TEST(ScenarioViews, EachViewReadsWhatTheWholeFileSays) {
     EXPECT_EQ(sim.airframe.inertia_kgm2, all.airframe.inertia_kgm2);
     EXPECT_EQ(sim.noise.position_m, all.noise.position_m);
     EXPECT_EQ(sim.disturbance.force_w_n, all.disturbance.force_w_n);
-    EXPECT_EQ(agent.controller.position.kd, all.controller.position.kd);
-    EXPECT_EQ(agent.controller.attitude.tbg_s, all.controller.attitude.tbg_s);
-    EXPECT_EQ(agent.controller.desired.thrust_full_n, all.controller.desired.thrust_full_n);
+    EXPECT_EQ(agent.controller.smc.position.kd, all.controller.smc.position.kd);
+    EXPECT_EQ(agent.controller.smc.attitude.tbg_s, all.controller.smc.attitude.tbg_s);
+    EXPECT_EQ(agent.controller.smc.desired.thrust_full_n, all.controller.smc.desired.thrust_full_n);
+    EXPECT_EQ(agent.controller.type, all.controller.type);
+    EXPECT_EQ(agent.controller.lee.mass_kg, all.controller.lee.mass_kg);
   }
 }

@@ -7,3 +7,13 @@ target_compile_definitions(test_inprocess_runs PRIVATE KAIROS_BIN="$<TARGET_FILE
 add_dependencies(test_inprocess_runs kairos)
 kairos_warnings(test_inprocess_runs)
 gtest_discover_tests(test_inprocess_runs PROPERTIES LABELS "inprocess" TIMEOUT 300)
+
+# The controller choice (--controller smc_tbg|lee) through the `kairos` command line.
+add_executable(test_controllers test_controllers.cpp)
+target_link_libraries(test_controllers PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_controllers PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_controllers PRIVATE KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(test_controllers kairos)
+kairos_warnings(test_controllers)
+gtest_discover_tests(test_controllers PROPERTIES LABELS "inprocess" TIMEOUT 300)

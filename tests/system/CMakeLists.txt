@@ -49,3 +49,14 @@ gtest_discover_tests(test_system_launcher TEST_FILTER "-LauncherRealtime.*" PROP
 set(_rt LauncherRealtime.CatchOnEachVendorArrivesWithin1cmAndReportsCommandAges)
 add_test(NAME ${_rt} COMMAND test_system_launcher --gtest_filter=${_rt})
 set_tests_properties(${_rt} PROPERTIES LABELS "system;retry" TIMEOUT 300)
+
+# --controller lee over DDS (lockstep, Cyclone by default): equals the in-process Lee run.
+add_executable(test_system_controller_lee test_controller_lee.cpp)
+target_link_libraries(test_system_controller_lee PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_system_controller_lee PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+kairos_reserve_domains(_lee_domain 1)
+target_compile_definitions(test_system_controller_lee PRIVATE KAIROS_TEST_DOMAIN_BASE=${_lee_domain} KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(test_system_controller_lee kairos kairos-sim kairos-agent kairos-planner)
+kairos_warnings(test_system_controller_lee)
+gtest_discover_tests(test_system_controller_lee PROPERTIES LABELS system TIMEOUT 300)

@@ -95,7 +95,7 @@ Figures fly(const Case& c, const control::ControllerParams& gains) {
     if (t > 1.0 && w > 2.0 && f.first_rate_over_2 < 0) f.first_rate_over_2 = t;
     f.max_thrust = std::max(f.max_thrust, cmd[0].thrust_n);
     f.max_torque = std::max(f.max_torque, cmd[0].torque_b.cwiseAbs().maxCoeff());
-    if (pilot.controller().diagnostics().saturated) ++f.saturated_steps;
+    if (pilot.controller().saturated()) ++f.saturated_steps;
     // Diverged: no longer flying the mission: inside a TBG window farther
     // than the window started (x1.5, plus 0.2 m), 10 cm off after the last
     // window, a spin, or a non-finite state.

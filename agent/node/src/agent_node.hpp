@@ -11,7 +11,7 @@
 #include <string>
 
 #include "kairos/agent/pilot.hpp"
-#include "kairos/control/controller.hpp"
+#include "kairos/control/vehicle_controller.hpp"
 #include "kairos/dds/dds.hpp"
 
 namespace kairos::agent_node {
@@ -26,7 +26,7 @@ std::optional<Fault> parse_fault(const std::string& text);
 
 struct AgentOptions {
   std::uint32_t id = 0;
-  control::ControllerParams controller;  ///< the scenario's controller section
+  control::ControllerConfig controller;  ///< the scenario's controller section (and --controller)
   double dt_s = 1e-3;
   std::uint64_t last_step = 10000;  ///< the run ends after answering this step
   dds::Vendor vendor = dds::Vendor::Cyclone;

@@ -1,7 +1,7 @@
 // kairos-agent: one vehicle's controller process (see agent_node.hpp).
 //
 //   kairos-agent --id I --scenario F [--dds V] [--domain D] [--plan-timeout-s 60]
-//                [--idle-timeout-s 10] [--fault none|nan-at-step:K|hang-at-step:K|exit-at-step:K|kill-at-step:K]
+//                [--idle-timeout-s 10] [--controller smc_tbg|lee] [--fault none|nan-at-step:K|hang-at-step:K|exit-at-step:K|kill-at-step:K]
 //
 // --fault is a TEST HOOK for the system tests (fault injection), not a feature:
 //   nan-at-step:K   sends a NaN thrust at step K, then continues normally
@@ -18,9 +18,9 @@
 int main(int argc, char** argv) {
   using namespace kairos;
   node::mark_process_start();
-  CLI::App app{"kairos-agent: one quadrotor's model-free controller (quaternion SMC + TBG) over DDS", "kairos-agent"};
+  CLI::App app{"kairos-agent: one quadrotor's controller (quaternion SMC + TBG, or Lee SE(3)) over DDS", "kairos-agent"};
   unsigned id = 0;
-  std::string scenario_path, fault_text = "none";
+  std::string scenario_path, fault_text = "none", controller_text;
   node::DdsFlags dds_flags;
   agent_node::AgentOptions o;
   app.add_option("--id", id, "vehicle id (0-based)")->required();
@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
       ->check(node::finite_positive());
   app.add_option("--idle-timeout-s", o.idle_timeout_s, "exit when no state arrives for this long (default 10)")
       ->check(node::finite_positive());
+  app.add_option("--controller", controller_text, "smc_tbg or lee: overrides the scenario's controller.type")
+      ->check(CLI::IsMember({"smc_tbg", "lee"}));
   app.add_option("--fault", fault_text,
                  "TEST HOOK (fault injection): none|nan-at-step:K|hang-at-step:K|exit-at-step:K|kill-at-step:K (default none)");
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;
@@ -44,8 +46,9 @@ int main(int argc, char** argv) {
   const auto& stop = node::install_stop_handlers();
   try {
     const scenario::AgentScenario s = scenario::load_agent(scenario_path);
-    // Model-free: the controller section, dt and duration only.
+    // The controller section, dt and duration only (no plant section).
     o.controller = s.controller;
+    if (!controller_text.empty()) o.controller.type = *control::parse_controller_type(controller_text);
     o.dt_s = s.dt_s;
     o.last_step = scenario::last_step(s);
   } catch (const std::exception& e) {

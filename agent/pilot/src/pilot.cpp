@@ -4,8 +4,19 @@
 
 namespace kairos::agent {
 
-Pilot::Pilot(const control::ControllerParams& params, plan::VehiclePlan plan)
-    : controller_(params), plan_(std::move(plan)) {}
+namespace {
+control::ControllerConfig smc_config(const control::ControllerParams& smc) {
+  control::ControllerConfig c;
+  c.type = control::ControllerType::kSmcTbg;
+  c.smc = smc;
+  return c;
+}
+}  // namespace
+
+Pilot::Pilot(const control::ControllerConfig& config, plan::VehiclePlan plan)
+    : controller_(config), plan_(std::move(plan)) {}
+
+Pilot::Pilot(const control::ControllerParams& smc, plan::VehiclePlan plan) : Pilot(smc_config(smc), std::move(plan)) {}
 
 control::Reference Pilot::reference_at(const plan::VehiclePlan& plan, double t) {
   control::Reference r;
@@ -16,14 +27,44 @@ control::Reference Pilot::reference_at(const plan::VehiclePlan& plan, double t) 
   const plan::RefSample s = plan::sample(ph.orbit, t);
   r.p_w = s.p_w;
   r.v_w = s.v_w;
+  r.a_w = s.a_w;
+  r.j_w = s.j_w;
   r.phase = static_cast<std::uint32_t>(k);
   r.phase_start_s = ph.t_start_s;
   r.tbg_end_s = ph.t_tbg_end_s;
   return r;
 }
 
+control::Reference Pilot::smooth_reference(double t, const core::VehicleState& measured, control::Reference r) {
+  if (plan_.phases.empty()) return r;
+  const std::size_t k = r.phase;
+  if (!has_transition_ || k != transition_phase_) {
+    // Start where the reference is now: the previous phase's path at t, or
+    // the measured state (at rest in acceleration) on the first step.
+    plan::RefSample from;
+    if (has_transition_) {
+      from = plan::sample(plan_.phases[transition_phase_].orbit, transition_, t);
+    } else {
+      from.p_w = measured.p_w;
+      from.v_w = measured.v_w;
+    }
+    transition_ = plan::transition_onto(plan_.phases[k].orbit, t, plan_.phases[k].t_tbg_end_s, from);
+    transition_phase_ = k;
+    has_transition_ = true;
+  }
+  const plan::RefSample s = plan::sample(plan_.phases[k].orbit, transition_, t);
+  r.p_w = s.p_w;
+  r.v_w = s.v_w;
+  r.a_w = s.a_w;
+  r.j_w = s.j_w;
+  return r;
+}
+
 core::Command Pilot::update(double t, double dt, const core::VehicleState& measured) {
-  return controller_.update(t, dt, measured, reference_at(plan_, t));
+  control::Reference r = reference_at(plan_, t);
+  if (controller_.type() == control::ControllerType::kLee) r = smooth_reference(t, measured, r);
+  last_ref_ = r;
+  return controller_.update(t, dt, measured, r);
 }
 
 }  // namespace kairos::agent

@@ -2,13 +2,13 @@
 // plant and controller in one process, reads. Every section is checked.
 #pragma once
 
-#include "kairos/control/controller.hpp"
+#include "kairos/control/vehicle_controller.hpp"
 #include "kairos/scenario/sim.hpp"
 
 namespace kairos::scenario {
 
 struct Scenario : SimScenario {
-  control::ControllerParams controller;  ///< model-free gains (agent.hpp's section)
+  control::ControllerConfig controller;  ///< the controller section (agent.hpp)
 };
 
 /// Loads and validates a scenario file. Throws ScenarioError.

@@ -28,7 +28,11 @@ namespace kairos::control {
 /// What the position loop tracks at time t.
 struct Reference {
   Eigen::Vector3d p_w = Eigen::Vector3d::Zero();  ///< xi_d [m], world
-  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();  ///< xi_d' [m/s], world (no acceleration feed-forward: model-free)
+  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();  ///< xi_d' [m/s], world
+  /// xi_d'' [m/s^2] and xi_d''' [m/s^3], world: for the model-based Lee
+  /// controller's feed-forward; the SMC never reads them (model-free).
+  Eigen::Vector3d a_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d j_w = Eigen::Vector3d::Zero();
   double yaw_rad = 0.0;                           ///< heading reference for q_d [rad]
   std::uint32_t phase = 0;     ///< index of the active plan phase; a change starts a new TBG window
   double phase_start_s = 0.0;  ///< t0 of the active phase's position TBG [s]

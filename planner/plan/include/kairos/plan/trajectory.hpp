@@ -38,11 +38,12 @@ struct OrbitSpec {
   double ramp_s = 0.0;  ///< rate ramp duration when turns > 0 [s]
 };
 
-/// Position, velocity and acceleration of the reference at one time (world).
+/// Position, velocity, acceleration and jerk of the reference at one time (world).
 struct RefSample {
   Eigen::Vector3d p_w = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
   Eigen::Vector3d a_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d j_w = Eigen::Vector3d::Zero();
 };
 
 /// A point held still.
@@ -50,6 +51,26 @@ OrbitSpec hold_at(const Eigen::Vector3d& p_w);
 
 /// Sample an orbit at time t (closed form, no state).
 RefSample sample(const OrbitSpec& orbit, double t);
+
+/// A minimum-jerk transition onto an orbit, for controllers that track a
+/// smooth path instead of a TBG window (Lee SE(3)): over [t0, t1] the
+/// reference is orbit(t) + d(t), where d is the quintic (the minimum-jerk
+/// polynomial) with d, d', d'' at t0 equal to the start's offset from the
+/// orbit and d = d' = d'' = 0 at t1. The path therefore starts at the given
+/// position, velocity and acceleration and joins the orbit at t1 with equal
+/// position, velocity and acceleration (jerk may jump there). For a hold
+/// orbit it is the minimum-jerk path from the start to the point.
+struct Transition {
+  double t0_s = 0.0;
+  double t1_s = 0.0;  ///< <= t0_s: no transition (the orbit itself)
+  std::array<Eigen::Vector3d, 6> c{};  ///< d(t) = sum_i c[i] (t - t0)^i
+};
+
+/// The transition that starts from `from` at t0 and joins `orbit` at t1.
+Transition transition_onto(const OrbitSpec& orbit, double t0_s, double t1_s, const RefSample& from);
+
+/// The orbit with the transition added while t is in [t0, t1).
+RefSample sample(const OrbitSpec& orbit, const Transition& transition, double t);
 
 /// One phase of a plan: from t_start_s the vehicle tracks `orbit`; the
 /// position TBG of this phase runs over [t_start_s, t_tbg_end_s] (the paper's
