@@ -54,11 +54,12 @@ controller:            # which controller flies (kairos run --controller overrid
   lee:                 # Lee, Leok, McClamroch SE(3) tracking + position integral (agent/control/lee.hpp)
     mass_kg: 0.5       # the controller's BELIEF of the airframe (model-based), not the plant's
     inertia_kgm2: [[5.8e-3, -1.2e-4, 2.0e-4], [-1.2e-4, 6.1e-3, -1.5e-4], [2.0e-4, -1.5e-4, 1.0e-2]]
-    kx: 54.0           # [N/m]    triple pole at -6 rad/s on 0.5 kg: kv = 3 m l, kx = 3 m l^2, ki = m l^3
-    kv: 9.0            # [N s/m]
-    ki: 108.0          # [N/(m s)] position integral (0: the paper's controller)
-    kr: [5.2, 5.5, 9.0]      # [N m/rad]   ~30 rad/s on the nominal inertia
-    kw: [0.31, 0.33, 0.54]   # [N m s/rad] damping 0.9
+    kx: 150.0          # [N/m]    triple pole at -10 rad/s on 0.5 kg: kv = 3 m l, kx = 3 m l^2, ki = m l^3
+    kv: 15.0           # [N s/m]
+    ki: 500.0          # [N/(m s)] position integral (0: the paper's controller)
+    integral_max_ms: 0.01    # [m s] integral force at most ki * 0.01 = 5 N
+    kr: [32.6, 34.3, 56.3]   # [N m/rad]   75 rad/s on the nominal principal moments
+    kw: [0.78, 0.82, 1.35]   # [N m s/rad] damping 0.9
 
 mission:
   type: catch

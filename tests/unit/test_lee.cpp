@@ -81,22 +81,22 @@ TEST(Lee, StepResponseConvergesWithTheIntegralDespiteA30PercentMassError) {
   dynamics::AirframeParams air;
   air.mass_kg = 0.65;  // the belief stays 0.5 kg
   core::VehicleState x0;
-  x0.p_w = Eigen::Vector3d(0.1, -0.1, 0.1);
+  x0.p_w = Eigen::Vector3d(0.02, -0.02, 0.02);  // k_x |e_x| = 3 N per axis: inside the envelope
   const Eigen::Vector3d goal = Eigen::Vector3d::Zero();
   control::LeeController with_i;
   double late_err = 0.0;
   const core::VehicleState x = fly(with_i, air, x0, hold(goal), 6.0, &late_err, 4.0);
-  // Triple pole at -6 rad/s: the 0.17 m step and the 1.5 N weight error are
-  // gone to well under 1 mm after 4 s.
+  // Triple pole near -10 rad/s: the 35 mm step and the 1.5 N weight error
+  // are gone to well under 1 mm after 4 s.
   EXPECT_LT(late_err, 1e-3);
   EXPECT_LT((x.p_w - goal).norm(), 1e-4);
   // Without the integral the paper's controller keeps a steady offset of
-  // (m - m_belief) g / k_x = 1.47 N / 54 N/m = 27 mm below the goal.
+  // (m - m_belief) g / k_x = 1.47 N / 150 N/m = 9.8 mm below the goal.
   control::LeeParams p;
   p.ki.setZero();
   control::LeeController no_i(p);
   const core::VehicleState y = fly(no_i, air, x0, hold(goal), 6.0);
-  EXPECT_NEAR(y.p_w.z(), -(air.mass_kg - p.mass_kg) * core::kGravity / p.kx.z(), 1e-3);
+  EXPECT_NEAR(y.p_w.z(), -(air.mass_kg - p.mass_kg) * core::kGravity / p.kx.z(), 1e-4);
 }
 
 TEST(Lee, LargeErrorsStayInsideTheSafetyEnvelopeAndTheIntegralDoesNotWindUp) {
@@ -131,7 +131,7 @@ TEST(Lee, LargeErrorsStayInsideTheSafetyEnvelopeAndTheIntegralDoesNotWindUp) {
   EXPECT_LT(up.state().e_i.norm(), 1e-12);
 
   // An unsaturated error integrates, clamped at integral_max_ms.
-  x.p_w = Eigen::Vector3d(0.2, 0.0, 0.0);
+  x.p_w = Eigen::Vector3d(0.02, 0.0, 0.0);
   control::LeeController small(p);
   for (int k = 0; k < 2000; ++k) small.update(k * 1e-3, 1e-3, x, hold(Eigen::Vector3d::Zero()));
   EXPECT_FALSE(small.state().thrust_saturated);

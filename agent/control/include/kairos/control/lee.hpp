@@ -55,17 +55,20 @@ struct LeeParams {
   /// k_x [N/m], k_v [N s/m] (> 0) and k_i [N/(m s)] (>= 0; 0: the paper's
   /// controller, no integral), per world axis. Default: the per-axis
   /// position loop m s^3 + k_v s^2 + k_x s + k_i with a triple pole at
-  /// -6 rad/s on the nominal 0.5 kg (k_v = 3 m l, k_x = 3 m l^2, k_i = m l^3).
-  Eigen::Vector3d kx = Eigen::Vector3d(54.0, 54.0, 54.0);
-  Eigen::Vector3d kv = Eigen::Vector3d(9.0, 9.0, 9.0);
-  Eigen::Vector3d ki = Eigen::Vector3d(108.0, 108.0, 108.0);
-  /// k_R [N m/rad] and k_W [N m s/rad] (> 0), per body axis. Default: about
-  /// 30 rad/s, damping 0.9 on the nominal inertia (k_R = J w^2, k_W = 2 z w J).
-  Eigen::Vector3d kr = Eigen::Vector3d(5.2, 5.5, 9.0);
-  Eigen::Vector3d kw = Eigen::Vector3d(0.31, 0.33, 0.54);
+  /// -l = -10 rad/s on the nominal 0.5 kg (k_v = 3 m l, k_x = 3 m l^2,
+  /// k_i = m l^3).
+  Eigen::Vector3d kx = Eigen::Vector3d(150.0, 150.0, 150.0);
+  Eigen::Vector3d kv = Eigen::Vector3d(15.0, 15.0, 15.0);
+  Eigen::Vector3d ki = Eigen::Vector3d(500.0, 500.0, 500.0);
+  /// k_R [N m/rad] and k_W [N m s/rad] (> 0), per body axis. Default:
+  /// 75 rad/s, damping 0.9 on the nominal principal moments (k_R = J w^2,
+  /// k_W = 2 z w J): 7.5x the position loop. At 30 rad/s (3x) a 0.35 kg
+  /// plant with 1.3x the inertia fell into a 4 Hz attitude limit cycle.
+  Eigen::Vector3d kr = Eigen::Vector3d(32.6, 34.3, 56.3);
+  Eigen::Vector3d kw = Eigen::Vector3d(0.78, 0.82, 1.35);
   /// Largest |e_i| per axis [m s], > 0: the integral's share of the force is
-  /// at most k_i integral_max.
-  double integral_max_ms = 0.05;
+  /// at most k_i integral_max (default 5 N: a 30 % weight error plus wind).
+  double integral_max_ms = 0.01;
   /// Safety envelope: thrust [N] and torque per body axis [N m], > 0; the
   /// same defaults as the SMC's (PositionSmcParams::u_max_n,
   /// AttitudeSmcParams::torque_max_nm).
