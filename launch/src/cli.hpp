@@ -24,6 +24,7 @@ struct Cli {
   std::vector<std::string> faults;
   bool sweep = false;  ///< `kairos sweep` (its options in sweep_cli) rather than `kairos run`
   SweepCli sweep_cli;
+  std::string controller;  ///< --controller: smc_tbg | lee, overrides the scenario ("" = the scenario's)
 };
 
 /// `kairos run ...` or `kairos sweep ...` -> the options, or the exit code main() returns at once:

@@ -119,6 +119,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       a.insert(a.end(), c.begin(), c.end());
       if (d.playout_steps > 0) a.insert(a.end(), {"--playout-steps", std::to_string(d.playout_steps)});
       if (d.faults.count(i)) a.insert(a.end(), {"--fault", d.faults.at(i)});
+      if (!d.controller.empty()) a.insert(a.end(), {"--controller", d.controller});
       agents.push_back(sup.spawn("agent-" + std::to_string(i), a, logs + "/agent-" + std::to_string(i) + ".log"));
     }
   } catch (const std::exception& e) {

@@ -6,7 +6,7 @@ namespace kairos::launch {
 
 void add_sweep_options(CLI::App& sub, SweepCli& c) {
   sub.add_option("scenario", c.scenario_path, "scenario file, e.g. scenarios/catch.yaml")->required();
-  sub.add_option("--controller", c.opt.controller, "controller flown in every case (default smc_tbg)");
+  sub.add_option("--controller", c.opt.controller, "smc_tbg or lee: the controller flown in every case (default: the scenario's controller.type)");
   sub.add_option("--cases", c.opt.cases, "number of cases, the 4 envelope corners included (default 100)")
       ->check(CLI::Range(4, 1000000));
   sub.add_option("--seed", c.opt.seed, "seed of the case sampling and of each case's sensor noise (default 1)");

@@ -42,6 +42,7 @@ int run_sweep(SweepCli& c, const std::atomic<bool>& stop) {
       std::fprintf(stderr, "kairos: %s\n", err.c_str());
       return node::kExitUsage;
     }
+  c.opt.controller = control::to_string(s.controller.type);  // what every case flies, named in sweep.json
   if (c.out_dir.empty()) c.out_dir = "runs/sweep-" + s.name;
   if (!node::make_dirs(c.out_dir)) {
     std::fprintf(stderr, "kairos: cannot create sweep directory '%s': %s (choose another with --out)\n", c.out_dir.c_str(),

@@ -17,3 +17,12 @@ target_compile_definitions(test_sweep_runs PRIVATE KAIROS_BIN="$<TARGET_FILE:kai
 add_dependencies(test_sweep_runs kairos)
 kairos_warnings(test_sweep_runs)
 gtest_discover_tests(test_sweep_runs PROPERTIES LABELS "inprocess" TIMEOUT 300)
+# The controller choice (--controller smc_tbg|lee) through the `kairos` command line.
+add_executable(test_controllers test_controllers.cpp)
+target_link_libraries(test_controllers PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_controllers PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_controllers PRIVATE KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(test_controllers kairos)
+kairos_warnings(test_controllers)
+gtest_discover_tests(test_controllers PROPERTIES LABELS "inprocess" TIMEOUT 300)

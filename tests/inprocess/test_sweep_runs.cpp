@@ -80,7 +80,7 @@ TEST(Sweep, BadUsageExits3WithOneLineNamingTheFix) {
     std::vector<std::string> args;
     std::string says;
   };
-  const Bad bad[] = {{{kCatch, "--controller", "pid", "--out", dir}, "use smc_tbg"},
+  const Bad bad[] = {{{kCatch, "--controller", "pid", "--out", dir}, "use smc_tbg or lee"},
                      {{kCatch, "--cases", "3", "--out", dir}, "--cases"},
                      {{kCatch, "--mass-spread", "1.5", "--out", dir}, "--mass-spread"},
                      {{dir + "/missing.yaml", "--out", dir}, "missing.yaml"}};

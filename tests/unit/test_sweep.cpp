@@ -198,16 +198,16 @@ TEST(SweepRunCase, ACornerCaseArrivesAndIsJudgedAPass) {
   EXPECT_LE(r.e_tb_m, s.success.arrival_error_max_m);
   EXPECT_LE(r.rms_after_tb_m, s.success.rms_after_tb_max_m);
   EXPECT_GT(r.peak_thrust_n, 0.7 * s.airframe.mass_kg * 9.81);  // it held its weight
-  EXPECT_LE(r.peak_thrust_n, s.controller.position.u_max_n);
-  EXPECT_LE(r.peak_torque_nm, s.controller.attitude.torque_max_nm.maxCoeff());
+  EXPECT_LE(r.peak_thrust_n, s.controller.smc.position.u_max_n);
+  EXPECT_LE(r.peak_torque_nm, s.controller.smc.attitude.torque_max_nm.maxCoeff());
 }
 
 // The judge can say no: gains 20x too soft in attitude lose the vehicle (the
 // premise of test_control_envelope's diverging case) and the case says why.
 TEST(SweepRunCase, ADivergingControllerIsJudgedDivergedWithItsReason) {
   scenario::Scenario s = catch_scenario();
-  s.controller.attitude.kd.setConstant(0.04);
-  s.controller.position.kd.setConstant(60.0);
+  s.controller.smc.attitude.kd.setConstant(0.04);
+  s.controller.smc.position.kd.setConstant(60.0);
   const sweep::Options o = options(4, 1);
   const auto cases = sweep::sample_cases(s, o);
   const sweep::CaseResult r = sweep::run_case(s, cases[0], o);
@@ -245,7 +245,12 @@ TEST(SweepOptions, BadOptionsAndUnknownControllersAreOneLineErrorsNamingTheFix) 
   o.inertia_spread = -0.1;
   EXPECT_NE(sweep::check(o).find("--inertia-spread"), std::string::npos);
   scenario::Scenario s = catch_scenario();
+  EXPECT_EQ(sweep::select_controller(s, "lee"), "");
+  EXPECT_EQ(s.controller.type, control::ControllerType::kLee);
+  EXPECT_EQ(sweep::select_controller(s, ""), "");  // empty: the scenario's type stays
+  EXPECT_EQ(s.controller.type, control::ControllerType::kLee);
   EXPECT_EQ(sweep::select_controller(s, "smc_tbg"), "");
+  EXPECT_EQ(s.controller.type, control::ControllerType::kSmcTbg);
   const std::string e = sweep::select_controller(s, "pid");
   EXPECT_NE(e.find("'pid'"), std::string::npos);
   EXPECT_NE(e.find("smc_tbg"), std::string::npos);

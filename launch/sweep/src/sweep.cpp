@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <random>
 
 #include "kairos/agent/pilot.hpp"
+#include "kairos/core/random.hpp"
 #include "kairos/record/recorder.hpp"
 #include "kairos/sweep/command_delay.hpp"
 #include "kairos/world/world.hpp"
@@ -30,17 +30,31 @@ std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// Uniform numbers from xoshiro256** (kairos/core/random.hpp): the same cases
+// on every standard library (std:: distributions are not portable).
+class Uniform {
+ public:
+  explicit Uniform(std::uint64_t seed) : gen_(seed) {}
+  /// In [lo, hi): the top 53 bits of one draw.
+  double operator()(double lo = 0.0, double hi = 1.0) {
+    return lo + (hi - lo) * static_cast<double>(gen_.next() >> 11) * 0x1.0p-53;
+  }
+
+ private:
+  core::Xoshiro256 gen_;
+};
+
 // A point uniform in the ball of radius r (rejection from the cube).
-Eigen::Vector3d in_ball(std::mt19937_64& rng, double r) {
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
+Eigen::Vector3d in_ball(Uniform& rng, double r) {
+  auto U = [&] { return rng(-1.0, 1.0); };
   Eigen::Vector3d d;
-  do d = Eigen::Vector3d(U(rng), U(rng), U(rng));
+  do d = Eigen::Vector3d(U(), U(), U());
   while (d.squaredNorm() > 1.0);
   return r * d;
 }
 
-scenario::InitialCondition random_ic(std::mt19937_64& rng, const scenario::Scenario& s, const Eigen::Vector3d& centre) {
-  std::uniform_real_distribution<double> U(0.0, 1.0);
+scenario::InitialCondition random_ic(Uniform& rng, const scenario::Scenario& s, const Eigen::Vector3d& centre) {
+  auto U = [&](Uniform& r) { return r(); };
   scenario::InitialCondition ic;
   // Uniform in the 3 m ball around the centre, outside 0.5 m of it and above 0.2 m.
   for (int tries = 0;; ++tries) {
@@ -89,9 +103,11 @@ std::string check(const Options& o) {
 }
 
 std::string select_controller(scenario::Scenario& s, const std::string& name) {
-  (void)s;  // one controller today: the scenario's controller section already is its gain set
-  if (name == "smc_tbg") return "";
-  return "--controller '" + name + "' is not a controller of this build (use smc_tbg)";
+  if (name.empty()) return "";  // the scenario's controller.type
+  const auto type = control::parse_controller_type(name);
+  if (!type) return "--controller '" + name + "' is not a controller of this build (use smc_tbg or lee)";
+  s.controller.type = *type;
+  return "";
 }
 
 Eigen::Vector3d spawn_centre(const scenario::Scenario& s) {
@@ -109,8 +125,8 @@ Eigen::Matrix3d scale_principal_inertia(const Eigen::Matrix3d& j, const Eigen::V
 }
 
 std::vector<Case> sample_cases(const scenario::Scenario& s, const Options& o) {
-  std::mt19937_64 rng(splitmix64(o.seed));
-  std::uniform_real_distribution<double> U(0.0, 1.0);
+  Uniform rng(splitmix64(o.seed));
+  auto U = [](Uniform& r) { return r(); };
   const Eigen::Vector3d centre = spawn_centre(s);
   const double mlo = 1.0 - o.mass_spread, mhi = 1.0 + o.mass_spread;
   const double jlo = 1.0 - o.inertia_spread, jhi = 1.0 + o.inertia_spread;
@@ -192,7 +208,7 @@ CaseResult run_case(const scenario::Scenario& scen, const Case& c, const Options
     r.peak_torque_nm = std::max(r.peak_torque_nm, cmd[0].torque_b.cwiseAbs().maxCoeff());
     r.max_rate_radps = std::max(r.max_rate_radps, w);
     if (t >= s.t_b_s()) r.max_error_after_tb_m = nan_max(r.max_error_after_tb_m, err);
-    if (pilot.controller().diagnostics().saturated) {
+    if (pilot.controller().saturated()) {
       r.saturated_s += s.dt_s;
       saturated_run_s += s.dt_s;
     } else {
@@ -255,7 +271,7 @@ std::string to_json(const scenario::Scenario& s, const Options& o, const std::ve
   using nlohmann::json;
   json doc;
   doc["scenario"] = s.name;
-  doc["controller"] = o.controller;
+  doc["controller"] = control::to_string(s.controller.type);
   doc["options"] = {{"cases", o.cases},
                     {"seed", o.seed},
                     {"mass_spread", o.mass_spread},

@@ -38,7 +38,7 @@ inline constexpr double kSaturatedMaxS = 0.5;           ///< at the safety envel
 std::string diverged_definition();
 
 struct Options {
-  std::string controller = "smc_tbg";
+  std::string controller;  ///< smc_tbg | lee; empty: the scenario's controller.type
   std::size_t cases = 100;
   std::uint64_t seed = 1;
   double mass_spread = 0.3;     ///< mass scaled in [1 - spread, 1 + spread]
@@ -49,8 +49,8 @@ struct Options {
 /// "" or the one-line error (bad spreads, too few cases).
 std::string check(const Options& o);
 
-/// Sets the scenario's controller to NAME: "" or the one-line error.
-/// Today the only controller is the quaternion SMC + TBG ("smc_tbg").
+/// Sets the scenario's controller.type to NAME (empty: keep the scenario's):
+/// "" or the one-line error.
 std::string select_controller(scenario::Scenario& s, const std::string& name);
 
 struct Case {
