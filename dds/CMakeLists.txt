@@ -85,5 +85,5 @@ endforeach()
 
 # Probe: writer/reader/liveliness/discovery helper for any type and vendor.
 add_executable(kairos-dds-probe src/probe_main.cpp)
-target_link_libraries(kairos-dds-probe PRIVATE kairos_dds CLI11::CLI11)
+target_link_libraries(kairos-dds-probe PRIVATE kairos_dds kairos_security CLI11::CLI11)
 kairos_warnings(kairos-dds-probe)

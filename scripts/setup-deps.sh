@@ -12,6 +12,7 @@ PACKAGES=(
   libfastrtps-dev fastddsgen fastdds-tools
   iproute2 procps
   liblz4-dev libzstd-dev
+  openssl libssl-dev      # DDS Security: `kairos security init` (openssl tool), file checks (libcrypto)
 )
 # Node.js runs Foxglove's own MCAP readers in the `record` tests; Debian's
 # nodejs/npm only when the machine has no node of its own.

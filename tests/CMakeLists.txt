@@ -28,7 +28,7 @@ function(kairos_reserve_domains var count)
   set(${var} ${_first} PARENT_SCOPE)
 endfunction()
 
-foreach(dir unit inprocess dds system distributed bench boundaries install record)
+foreach(dir unit inprocess dds system distributed bench boundaries install record security)
   add_subdirectory(${dir})
 endforeach()
 

@@ -12,6 +12,16 @@ target_include_directories(kairos_dds_cyclone PRIVATE ${CMAKE_CURRENT_BINARY_DIR
 add_dependencies(kairos_dds_cyclone kairos_msg_cyclone_generate)
 target_link_libraries(kairos_dds_cyclone PUBLIC kairos_dds_api PRIVATE kairos_cyclone_types CycloneDDS::ddsc)
 kairos_warnings(kairos_dds_cyclone)
+# DDS Security plugins (Debian's libddsc0debian installs them beside libddsc,
+# in a private directory): the backend loads them by absolute path.
+find_path(KAIROS_CYCLONE_SECURITY_DIR libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/lib
+  NO_DEFAULT_PATH)
+if(KAIROS_CYCLONE_SECURITY_DIR)
+  target_compile_definitions(kairos_dds_cyclone PRIVATE KAIROS_CYCLONE_SECURITY_DIR="${KAIROS_CYCLONE_SECURITY_DIR}")
+else()
+  message(STATUS "Cyclone DDS Security plugins not found: --secure fails on Cyclone")
+endif()
 
 # The conversions alone (src/cyclone_convert.hpp with the idlc types), for the
 # conversion test: no entity, no participant.

@@ -18,6 +18,7 @@
 #include "kairos/dds/dds.hpp"
 #include "kairos/dds/pattern.hpp"
 #include "kairos/dds/topics.hpp"
+#include "kairos/security/security.hpp"
 
 namespace kd = kairos::dds;
 using namespace std::chrono_literals;
@@ -69,6 +70,7 @@ struct Args {
   bool prime = false;
   std::uint32_t vehicle = 0;
   std::string thrust = "nan";
+  std::string secure, identity = "monitor";  // DDS Security (kairos security init DIR)
 };
 
 // --prime: indices of the samples that open the reliable session, above every
@@ -343,6 +345,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"writer", "reader", "alive", "discover", "intruder"}));
   app.add_option("--vehicle", a.vehicle, "intruder: the vehicle whose states it answers (default 0)");
   app.add_option("--thrust", a.thrust, "intruder: the thrust it answers with [N] (default nan)");
+  app.add_option("--secure", a.secure, "DDS Security: directory made by `kairos security init` (default: off)");
+  app.add_option("--identity", a.identity, "with --secure: sim, planner, agent-<i> or monitor (default monitor)");
   app.add_option("--type", a.type, "state|command|plan|swarm|status")->check(CLI::IsMember({"state", "command", "plan", "swarm", "status"}));
   app.add_option("--count", a.count, "samples written / index of the last sample expected + 1")->check(CLI::PositiveNumber);
   app.add_option("--timeout-ms", a.timeout_ms, "overall bound of every wait [ms]")->check(CLI::PositiveNumber);
@@ -384,7 +388,16 @@ int main(int argc, char** argv) {
     for (auto c : {kd::QosProfile::State, kd::QosProfile::Command, kd::QosProfile::Plan, kd::QosProfile::Swarm,
                    kd::QosProfile::Status, kd::QosProfile::Stream})
       if (a.qos == kd::to_string(c)) q = c;
-    auto p = kd::make_participant(v, a.domain, {"kairos-dds-probe"});
+    kd::ParticipantOptions po{"kairos-dds-probe", {}};
+    if (!a.secure.empty()) {
+      try {
+        po.security = kairos::security::check(a.secure, a.identity, 0);
+      } catch (const kairos::security::ConfigError& e) {
+        std::fprintf(stderr, "kairos-dds-probe: %s\n", e.what());
+        return kUsage;
+      }
+    }
+    auto p = kd::make_participant(v, a.domain, po);
     if (a.role == "alive") return run_alive(*p, a);
     if (a.role == "intruder") return run_intruder(*p, a);
     if (a.role == "discover") return run_discover(*p, a, q);
@@ -395,6 +408,9 @@ int main(int argc, char** argv) {
       case kd::TopicType::SwarmState: return dispatch_rw<kd::msg::SwarmState>(*p, a, q);
       case kd::TopicType::AgentStatus: return dispatch_rw<kd::msg::AgentStatus>(*p, a, q);
     }
+  } catch (const kd::SecurityError& e) {
+    std::fprintf(stderr, "kairos-dds-probe: %s\n", e.what());
+    return kUsage;
   } catch (const kd::Error& e) {
     std::fprintf(stderr, "kairos-dds-probe: %s\n", e.what());
     const std::string m = e.what();

@@ -36,6 +36,7 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
   run->add_option("--only", c.only, "start only this host's share: sim,planner,agents=A-B (multi-machine runs)");
   run->add_option("--fault", c.faults, "test hook: ID:SPEC passes --fault SPEC to agent ID (e.g. 1:hang-at-step:2000)");
   run->add_option("--timeout-s", dist.timeout_s, "bound on the whole run [s] (default: derived from the scenario)");
+  run->add_option("--secure", dist.secure_dir, "DDS Security: directory made by `kairos security init` (docs/security.md)");
   run->add_flag("--no-plot", no_plot, "do not render plot.png");
   run->add_flag("--record", opt.record, "write run.mcap (MCAP, opens in Foxglove) in the run directory; --inprocess only for now");
   try {

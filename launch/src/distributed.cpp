@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "kairos/node/common.hpp"
+#include "kairos/security/security.hpp"
 #include "kairos/node/exit_codes.hpp"
 #include "supervisor.hpp"
 
@@ -25,12 +26,12 @@ std::string last_line(const std::string& path) {
   return last;
 }
 
-int fresh_domain() {
+int fresh_domain(int max_id) {
   // Domain ids 0-232 are valid on both vendors; 0 is everyone's default, so
   // a run picks one of 1..232 from its pid and the clock.
   std::mt19937 rng(static_cast<unsigned>(getpid()) ^
                    static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
-  return 1 + static_cast<int>(rng() % 232);
+  return 1 + static_cast<int>(rng() % static_cast<unsigned>(max_id));
 }
 
 }  // namespace
@@ -72,7 +73,8 @@ void print_summary(const std::string& dir) {
 int run_distributed(const scenario::Scenario& s, const RunOptions& o, const DistributedOptions& d,
                     const std::atomic<bool>& stop) {
   const RunSetup rs = resolve(s, o);
-  const int domain = d.domain >= 0 ? d.domain : fresh_domain();
+  const int domain =
+      d.domain >= 0 ? d.domain : fresh_domain(d.secure_dir.empty() ? dds::kMaxDomainId : security::kMaxSecureDomainId);
   const std::string bin = node::self_dir();
   const std::string logs = o.out_dir + "/logs";
   if (!node::make_dirs(logs)) {
@@ -83,6 +85,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
   auto common = [&](const std::string& v) {
     std::vector<std::string> a{"--scenario", d.scenario_path, "--domain", std::to_string(domain)};
     if (!v.empty()) a.insert(a.end(), {"--dds", v});
+    if (!d.secure_dir.empty()) a.insert(a.end(), {"--secure", d.secure_dir});
     return a;
   };
   Supervisor sup;

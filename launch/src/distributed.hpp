@@ -23,6 +23,7 @@ struct DistributedOptions {
   std::set<std::size_t> only_agents;  ///< with only_set
   std::map<std::size_t, std::string> faults;  ///< agent id -> --fault spec (test hook)
   double timeout_s = 0.0;        ///< 0: derived from the scenario
+  std::string secure_dir;        ///< --secure DIR (absolute): DDS Security for every process
 };
 
 /// Parses "--only sim,planner,agents=0-3,agents=5" into the options; returns

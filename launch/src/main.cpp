@@ -17,6 +17,7 @@
 #include "kairos/node/common.hpp"
 #include "kairos/node/exit_codes.hpp"
 #include "kairos/scenario/scenario.hpp"
+#include "kairos/security/security.hpp"
 
 namespace {
 
@@ -27,6 +28,7 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 
 int main(int argc, char** argv) {
   using namespace kairos;
+  if (argc >= 2 && std::string(argv[1]) == "security") return security::cli_main(argc - 1, argv + 1);
   auto parsed = launch::parse_args(argc, argv, std::cout, std::cerr);
   if (const int* rc = std::get_if<int>(&parsed)) return *rc;
   launch::Cli& cli = std::get<launch::Cli>(parsed);
@@ -48,6 +50,10 @@ int main(int argc, char** argv) {
                    opt.out_dir.c_str(), std::strerror(errno));
       return node::kExitUsage;
     }
+    if (cli.inprocess && !dist.secure_dir.empty()) {
+      std::fprintf(stderr, "kairos: --secure protects DDS traffic and --inprocess has none (drop one of them)\n");
+      return node::kExitUsage;
+    }
     if (cli.inprocess) {
       const int rc = launch::run_inprocess(s, opt, g_stop);
       launch::print_summary(opt.out_dir);
@@ -67,6 +73,16 @@ int main(int argc, char** argv) {
     }
     char cwd[4096];
     dist.scenario_path = scenario_path[0] == '/' || !getcwd(cwd, sizeof cwd) ? scenario_path : std::string(cwd) + "/" + scenario_path;
+    if (!dist.secure_dir.empty()) {
+      std::vector<dds::Vendor> vendors;
+      for (const std::string* v : {&dist.dds_sim, &dist.dds_planner, &dist.dds_agents})
+        vendors.push_back(dds::resolve_vendor(v->empty() ? dist.dds : *v));
+      if (const std::string err = security::check_run(dist.secure_dir, rs.agents, dist.domain, vendors); !err.empty()) {
+        std::fprintf(stderr, "kairos: %s\n", err.c_str());
+        return node::kExitUsage;
+      }
+      if (dist.secure_dir[0] != '/' && getcwd(cwd, sizeof cwd)) dist.secure_dir = std::string(cwd) + "/" + dist.secure_dir;
+    }
     return launch::run_distributed(s, opt, dist, g_stop);
   } catch (const scenario::ScenarioError& e) {
     std::fprintf(stderr, "kairos: %s\n", e.what());

@@ -46,6 +46,7 @@ AgentNode::AgentNode(AgentOptions o, const std::atomic<bool>& stop) : o_(std::mo
   steps_ = o_.last_step;
   dds::ParticipantOptions po;
   po.name = "kairos-agent-" + std::to_string(o_.id);
+  po.security = o_.security;
   p_ = dds::make_participant(o_.vendor, o_.domain, po);
   status_w_ = dds::topics::kStatus.writer(*p_);
   plan_r_ = dds::topics::kPlan.reader(*p_);

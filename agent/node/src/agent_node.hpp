@@ -31,6 +31,7 @@ struct AgentOptions {
   std::uint64_t last_step = 10000;  ///< the run ends after answering this step
   dds::Vendor vendor = dds::Vendor::Cyclone;
   int domain = 0;
+  dds::Security security;
   double plan_timeout_s = 60.0;
   double idle_timeout_s = 10.0;
   Fault fault;

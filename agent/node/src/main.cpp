@@ -14,6 +14,7 @@
 #include "agent_node.hpp"
 #include "kairos/node/common.hpp"
 #include "kairos/scenario/agent.hpp"
+#include "kairos/security/security.hpp"
 
 int main(int argc, char** argv) {
   using namespace kairos;
@@ -54,7 +55,8 @@ int main(int argc, char** argv) {
   }
   try {
     o.vendor = dds::resolve_vendor(dds_flags.dds);
-  } catch (const dds::Error& e) {
+    o.security = node::security_for(dds_flags, security::agent_identity(id));
+  } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos-agent: %s\n", e.what());
     return node::kExitUsage;
   }
@@ -62,6 +64,10 @@ int main(int argc, char** argv) {
   try {
     agent_node::AgentNode n(o, stop);
     return n.run();
+  } catch (const dds::SecurityError& e) {
+    std::fprintf(stderr, "kairos-agent: vehicle %u: %s (check --secure %s: kairos security check)\n", id, e.what(),
+                 dds_flags.secure.c_str());
+    return node::kExitUsage;
   } catch (const dds::Error& e) {
     std::fprintf(stderr, "kairos-agent: vehicle %u: middleware error: %s\n", id, e.what());
     return node::kExitMiddleware;

@@ -30,7 +30,40 @@ namespace {
 std::string rc_str(dds_return_t rc) { return dds_strretcode(rc); }
 
 [[noreturn]] void fail(const std::string& what, dds_return_t rc) {
+  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY)
+    throw SecurityError("cyclone: " + what + ": not allowed by the permissions (DDS Security)");
   throw Error("cyclone: " + what + ": " + rc_str(rc));
+}
+
+// DDS Security through participant QoS properties (Cyclone's dds.sec.*
+// names), with the plugins Debian installs beside libddsc.
+#ifndef KAIROS_CYCLONE_SECURITY_DIR
+#define KAIROS_CYCLONE_SECURITY_DIR ""
+#endif
+void set_security(dds_qos_t* q, const Security& s) {
+  const std::string dir = KAIROS_CYCLONE_SECURITY_DIR;
+  if (dir.empty()) throw SecurityError("cyclone: this build found no DDS Security plugins (libdds_security_auth.so)");
+  struct Plugin {
+    const char* kind;
+    const char* lib;
+    const char* init;
+    const char* fini;
+  };
+  for (const Plugin& p : {Plugin{"auth", "libdds_security_auth.so", "init_authentication", "finalize_authentication"},
+                          Plugin{"access", "libdds_security_ac.so", "init_access_control", "finalize_access_control"},
+                          Plugin{"crypto", "libdds_security_crypto.so", "init_crypto", "finalize_crypto"}}) {
+    const std::string base = std::string("dds.sec.") + p.kind + ".library.";
+    dds_qset_prop(q, (base + "path").c_str(), (dir + "/" + p.lib).c_str());
+    dds_qset_prop(q, (base + "init").c_str(), p.init);
+    dds_qset_prop(q, (base + "finalize").c_str(), p.fini);
+  }
+  const auto file = [](const std::string& path) { return "file:" + path; };
+  dds_qset_prop(q, "dds.sec.auth.identity_ca", file(s.identity_ca).c_str());
+  dds_qset_prop(q, "dds.sec.auth.identity_certificate", file(s.identity_cert).c_str());
+  dds_qset_prop(q, "dds.sec.auth.private_key", file(s.private_key).c_str());
+  dds_qset_prop(q, "dds.sec.access.permissions_ca", file(s.permissions_ca).c_str());
+  dds_qset_prop(q, "dds.sec.access.governance", file(s.governance).c_str());
+  dds_qset_prop(q, "dds.sec.access.permissions", file(s.permissions).c_str());
 }
 
 dds_duration_t to_dds(std::chrono::nanoseconds d) {
@@ -327,8 +360,13 @@ class CycloneParticipant final : public Participant {
     domain_ = acquire_domain(domain_id);
     dds_qos_t* q = dds_create_qos();
     dds_qset_entity_name(q, o.name.c_str());
+    if (o.security.enabled()) set_security(q, o.security);
     pp_.h = dds_create_participant(static_cast<dds_domainid_t>(domain_id), q, nullptr);
     dds_delete_qos(q);
+    if (pp_.h < 0 && o.security.enabled())
+      throw SecurityError("cyclone: dds_create_participant(domain " + std::to_string(domain_id) +
+                          ") refused the DDS Security files (" + o.security.identity_cert + ", " +
+                          o.security.permissions + "): " + rc_str(pp_.h));
     if (pp_.h < 0)
       fail("dds_create_participant(domain " + std::to_string(domain_id) + ")" +
                (std::getenv("CYCLONEDDS_URI") ? " with CYCLONEDDS_URI" : ""),

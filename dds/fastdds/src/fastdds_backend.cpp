@@ -43,10 +43,16 @@ namespace {
 // endpoint created from it.
 class Core {
  public:
-  Core(int domain_id, const ParticipantOptions& options) : domain_id_(domain_id) {
+  Core(int domain_id, const ParticipantOptions& options)
+      : domain_id_(domain_id), secure_(options.security.enabled()) {
     const fd::DomainParticipantQos qos = participant_qos(domain_id, options);
     participant_ = fd::DomainParticipantFactory::get_instance()->create_participant(
         static_cast<fd::DomainId_t>(domain_id), qos, nullptr, fd::StatusMask::none());
+    if (participant_ == nullptr && secure_) {
+      throw SecurityError("fastdds: create_participant on domain " + std::to_string(domain_id) +
+                          " refused the DDS Security files (" + options.security.identity_cert + ", " +
+                          options.security.permissions + ")");
+    }
     if (participant_ == nullptr) {
       throw Error("fastdds: create_participant failed on domain " + std::to_string(domain_id));
     }
@@ -62,6 +68,11 @@ class Core {
   Core& operator=(const Core&) = delete;
 
   int domain_id() const { return domain_id_; }
+  // An endpoint refused under DDS Security is refused by access control.
+  [[noreturn]] void endpoint_failed(const std::string& what) const {
+    if (secure_) throw SecurityError("fastdds: " + what + ": not allowed by the permissions (DDS Security)");
+    throw Error("fastdds: " + what + " failed");
+  }
   fd::Publisher* publisher() const { return publisher_; }
   fd::Subscriber* subscriber() const { return subscriber_; }
 
@@ -87,7 +98,7 @@ class Core {
       return it->second.topic;
     }
     fd::Topic* t = participant_->create_topic(name, tname, fd::TOPIC_QOS_DEFAULT, nullptr, fd::StatusMask::none());
-    if (t == nullptr) throw Error("fastdds: create_topic failed on topic '" + name + "'");
+    if (t == nullptr) endpoint_failed("create_topic on topic '" + name + "'");
     topics_.emplace(name, TopicEntry{t, 1});
     return t;
   }
@@ -119,6 +130,7 @@ class Core {
   }
 
   int domain_id_;
+  bool secure_;
   fd::DomainParticipant* participant_ = nullptr;
   fd::Publisher* publisher_ = nullptr;
   fd::Subscriber* subscriber_ = nullptr;
@@ -150,7 +162,7 @@ class FastWriter final : public backend::WriterImpl {
     writer_ = core_->publisher()->create_datawriter(topic_, q, &listener_, fd::StatusMask::publication_matched());
     if (writer_ == nullptr) {
       core_->release_topic(topic_);
-      throw Error("fastdds: create_datawriter failed on topic '" + topic + "'");
+      core_->endpoint_failed("create_datawriter on topic '" + topic + "'");
     }
   }
   ~FastWriter() override {
@@ -279,7 +291,7 @@ class FastReader final : public backend::ReaderImpl {
     reader_ = core_->subscriber()->create_datareader(topic_, q, &listener_, mask);
     if (reader_ == nullptr) {
       core_->release_topic(topic_);
-      throw Error("fastdds: create_datareader failed on topic '" + topic + "'");
+      core_->endpoint_failed("create_datareader on topic '" + topic + "'");
     }
   }
   ~FastReader() override {

@@ -117,6 +117,23 @@ void load_profiles_once() {
   });
 }
 
+// DDS Security through Fast DDS's builtin plugins (dds.sec.* participant properties).
+static void set_security(fd::DomainParticipantQos& q, const Security& s) {
+  auto& props = q.properties().properties();
+  const auto set = [&](const std::string& name, const std::string& value) { props.emplace_back(name, value); };
+  // Fast DDS 2.9 accepts only file:// URIs (PKIDH.cpp: "Unsupported URI format" for file:).
+  const auto file = [](const std::string& path) { return "file://" + path; };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", file(s.identity_ca));
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(s.identity_cert));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", file(s.private_key));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(s.permissions_ca));
+  set("dds.sec.access.builtin.Access-Permissions.governance", file(s.governance));
+  set("dds.sec.access.builtin.Access-Permissions.permissions", file(s.permissions));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions& options) {
   load_profiles_once();
   fd::DomainParticipantQos q;
@@ -194,6 +211,7 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
     d.initial_announcements.count = 10;
     d.initial_announcements.period = ms(100);
   }
+  if (options.security.enabled()) set_security(q, options.security);
   return q;
 }
 

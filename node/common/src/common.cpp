@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "kairos/security/security.hpp"
+
 namespace kairos::node {
 
 namespace {
@@ -24,6 +26,17 @@ std::chrono::steady_clock::time_point g_start = std::chrono::steady_clock::now()
 void add_dds_flags(CLI::App& app, DdsFlags& f) {
   app.add_option("--dds", f.dds, "DDS vendor: cyclone|fastdds (default: env KAIROS_DDS, else cyclone)");
   app.add_option("--domain", f.domain, "DDS domain id 0..232 (default 0)")->check(CLI::Range(0, 232));
+  app.add_option("--secure", f.secure, "DDS Security: directory made by `kairos security init` (default: off)");
+}
+
+dds::Security security_for(const DdsFlags& f, const std::string& identity, std::size_t agents) {
+  if (f.secure.empty()) return {};
+  if (f.domain > security::kMaxSecureDomainId)
+    throw security::ConfigError("--secure: domain " + std::to_string(f.domain) + " is above " +
+                                std::to_string(security::kMaxSecureDomainId) +
+                                ", the highest DDS Security allows on Cyclone (use --domain 1-" +
+                                std::to_string(security::kMaxSecureDomainId) + ")");
+  return security::check(f.secure, identity, agents);
 }
 
 const std::atomic<bool>& install_stop_handlers() {

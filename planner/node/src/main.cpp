@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "kairos/node/common.hpp"
+#include "kairos/security/security.hpp"
 #include "planner_node.hpp"
 
 int main(int argc, char** argv) {
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
     o.scenario = scenario::load_core(scenario_path);
     o.vendor = dds::resolve_vendor(dds_flags.dds);
     o.domain = dds_flags.domain;
+    o.security = node::security_for(dds_flags, security::planner_identity());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos-planner: %s\n", e.what());
     return node::kExitUsage;
@@ -44,6 +46,9 @@ int main(int argc, char** argv) {
     return planner_node::run(o, stop);
   } catch (const scenario::ScenarioError& e) {
     std::fprintf(stderr, "kairos-planner: %s\n", e.what());
+    return node::kExitUsage;
+  } catch (const dds::SecurityError& e) {
+    std::fprintf(stderr, "kairos-planner: %s (check --secure %s: kairos security check)\n", e.what(), dds_flags.secure.c_str());
     return node::kExitUsage;
   } catch (const dds::Error& e) {
     std::fprintf(stderr, "kairos-planner: middleware error: %s\n", e.what());

@@ -46,6 +46,7 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
 
   dds::ParticipantOptions po;
   po.name = "kairos-planner";
+  po.security = o.security;
   auto p = dds::make_participant(o.vendor, o.domain, po);
   auto swarm_r = dds::topics::kSwarm.reader(*p);
   auto plan_w = dds::topics::kPlan.writer(*p);

@@ -19,6 +19,7 @@ struct PlannerOptions {
   std::size_t agents = 0;
   dds::Vendor vendor = dds::Vendor::Cyclone;
   int domain = 0;
+  dds::Security security;
   std::string out_dir;
   double start_timeout_s = 60.0;
   double idle_timeout_s = 10.0;  ///< the sim is gone when no swarm sample arrives for this long

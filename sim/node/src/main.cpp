@@ -12,6 +12,7 @@
 
 #include "kairos/node/common.hpp"
 #include "kairos/scenario/sim.hpp"
+#include "kairos/security/security.hpp"
 #include "sim_node.hpp"
 
 int main(int argc, char** argv) {
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
     o.mode = mode == "realtime" ? sim_node::Mode::kRealtime : sim_node::Mode::kLockstep;
     o.vendor = dds::resolve_vendor(dds_flags.dds);
     o.domain = dds_flags.domain;
+    o.security = node::security_for(dds_flags, security::sim_identity(), agents);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos-sim: %s\n", e.what());
     return node::kExitUsage;
@@ -74,6 +76,9 @@ int main(int argc, char** argv) {
     return n.run();
   } catch (const scenario::ScenarioError& e) {
     std::fprintf(stderr, "kairos-sim: %s\n", e.what());
+    return node::kExitUsage;
+  } catch (const dds::SecurityError& e) {
+    std::fprintf(stderr, "kairos-sim: %s (check --secure %s: kairos security check)\n", e.what(), dds_flags.secure.c_str());
     return node::kExitUsage;
   } catch (const dds::Error& e) {
     std::fprintf(stderr, "kairos-sim: middleware error: %s\n", e.what());

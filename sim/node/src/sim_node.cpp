@@ -39,7 +39,7 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop)
       step_timeout_ns_(static_cast<std::int64_t>(o_.step_timeout_ms) * 1'000'000),
       initial_(scenario::initial_states(o_.scenario, n_, o_.seed)),
       world_(std::make_unique<world::World>(scenario::world_config(o_.scenario, initial_, o_.seed))),
-      transport_(o_.vendor, o_.domain, n_, o_.scenario.dt_s, envelope_for(o_.scenario.airframe)),
+      transport_(o_.vendor, o_.domain, n_, o_.scenario.dt_s, envelope_for(o_.scenario.airframe), o_.security),
       detector_(n_, loss_policy(o_.step_timeout_ms)),
       stats_(n_, !o_.latency_out.empty(), static_cast<std::size_t>(steps_ + 1) * n_),
       commands_(n_),

@@ -35,6 +35,7 @@ struct SimOptions {
   double rate = 1.0;  ///< realtime: sim seconds per wall second
   dds::Vendor vendor = dds::Vendor::Cyclone;
   int domain = 0;
+  dds::Security security;
   std::string out_dir;
   double start_timeout_s = 60.0;
   int step_timeout_ms = 2000;

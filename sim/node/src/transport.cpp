@@ -33,10 +33,12 @@ const char* phase_name(std::uint8_t p) {
 }
 }  // namespace
 
-Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope)
+Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
+                     const dds::Security& security)
     : n_(vehicles), domain_(domain), dt_s_(dt_s), envelope_(envelope), slots_(vehicles), agents_(vehicles), awaiting_(vehicles, 0) {
   dds::ParticipantOptions po;
   po.name = "kairos-sim";
+  po.security = security;
   p_ = dds::make_participant(vendor, domain, po);
   swarm_w_ = dds::topics::kSwarm.writer(*p_);
   plan_r_ = dds::topics::kPlan.reader(*p_);

@@ -24,7 +24,8 @@ class Transport {
   static constexpr std::uint64_t kNoStep = ~0ull;
 
   /// Commands outside `envelope` are rejected (command_slot.hpp).
-  Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope);
+  Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
+            const dds::Security& security = {});
   ~Transport();
   Transport(const Transport&) = delete;
   Transport& operator=(const Transport&) = delete;

@@ -21,7 +21,7 @@ std::unique_ptr<Participant> make_participant(int domain_id, const ParticipantOp
 namespace kairos::dds {
 // The plugin ABI: bump kPluginAbi whenever dds.hpp's Participant interface or
 // the message structs change, so a stale plugin is refused, not crashed into.
-constexpr int kPluginAbi = 3;
+constexpr int kPluginAbi = 4;
 constexpr const char* kPluginPrefix = "libkairos-dds-";
 constexpr const char* kPluginAbiSymbol = "kairos_dds_plugin_abi";
 constexpr const char* kPluginFactorySymbol = "kairos_dds_plugin_make_participant";

@@ -98,8 +98,30 @@ template <> struct TopicTraits<msg::Plan> { static constexpr TopicType type = To
 template <> struct TopicTraits<msg::SwarmState> { static constexpr TopicType type = TopicType::SwarmState; };
 template <> struct TopicTraits<msg::AgentStatus> { static constexpr TopicType type = TopicType::AgentStatus; };
 
+// OMG DDS-Security 1.1 files of one participant (absolute paths; PEM and
+// S/MIME as `kairos security init` writes them). Empty identity_cert: plain
+// (no security). Each backend maps these onto its builtin plugins
+// (authentication PKI-DH, access control Permissions, AES-GCM-GMAC crypto).
+struct Security {
+  std::string identity_ca;     // PEM certificate of the identity CA
+  std::string identity_cert;   // PEM certificate of this participant
+  std::string private_key;     // PEM private key of this participant
+  std::string permissions_ca;  // PEM certificate of the permissions CA
+  std::string governance;      // S/MIME-signed governance document
+  std::string permissions;     // S/MIME-signed permissions document
+  bool enabled() const { return !identity_cert.empty(); }
+};
+
+// A failure that security caused (a handshake plugin refused the files, access
+// control refused an endpoint): a configuration problem, not a middleware fault.
+class SecurityError : public Error {
+ public:
+  using Error::Error;
+};
+
 struct ParticipantOptions {
   std::string name = "kairos";  // participant name (shown by vendor tools where supported)
+  Security security;            // disabled by default
 };
 
 // Liveliness of the writers matched by a reader.

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 
+#include "kairos/dds/dds.hpp"
 #include "kairos/node/exit_codes.hpp"
 
 namespace kairos::node {
@@ -16,8 +17,13 @@ namespace kairos::node {
 struct DdsFlags {
   std::string dds;  ///< empty: KAIROS_DDS, else cyclone
   int domain = 0;
+  std::string secure;  ///< --secure DIR: DDS Security with this process's identity from DIR
 };
 void add_dds_flags(CLI::App& app, DdsFlags& f);
+/// The DDS Security files of `identity` (sim, planner, agent-<i>) when --secure
+/// is given, checked (security::check); disabled otherwise. Throws
+/// security::ConfigError, one line naming the file and the fix (exit 3).
+dds::Security security_for(const DdsFlags& f, const std::string& identity, std::size_t agents = 0);
 
 /// Installs SIGINT/SIGTERM handlers that set the returned flag (and SIGPIPE ignore).
 const std::atomic<bool>& install_stop_handlers();
