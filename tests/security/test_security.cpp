@@ -233,7 +233,7 @@ TEST(SecureErrors, UnreadableCertificateAndWorldReadableKeyAreOneLineExit3) {
   expect_refused(d, d + "/agent-0/cert.pem", 7);
   const std::string k = pki_copy("worldkey");
   ASSERT_EQ(chmod((k + "/agent-0/key.pem").c_str(), 0644), 0);
-  const RunResult r = kairos_run("security-worldkey", {"--secure", k, "--domain", domain(7)});
+  const RunResult r = kairos_run("security-worldkey-run", {"--secure", k, "--domain", domain(7)});
   EXPECT_EQ(r.proc.exit_code, 3);
   ASSERT_EQ(lines(r.proc.output).size(), 1u) << r.proc.output;
   EXPECT_NE(r.proc.output.find("chmod 600 " + k + "/agent-0/key.pem"), std::string::npos) << r.proc.output;
