@@ -38,6 +38,11 @@ using Pkcs7Ptr = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
 struct Ctx {
   std::string dir;
   std::string fix() const { return "(make the directory again: kairos security init " + dir + ")"; }
+  // For a topic the permissions lack: a per-vehicle one means too few agents.
+  std::string fix(const std::string& topic) const {
+    if (topic.find("/vehicle/") == std::string::npos) return fix();
+    return "(make the directory again for every vehicle of the run: kairos security init " + dir + " --agents N)";
+  }
 };
 
 BioPtr open_file(const Ctx& c, const std::string& path) {
@@ -172,12 +177,10 @@ void check_permissions(const Ctx& c, const std::string& path, const std::string&
     }
     for (const std::string& t : need.publish)
       if (!allows(grant, "publish", t))
-        throw ConfigError(path + ": does not allow " + need.identity + " to publish " + t + " " + c.fix() +
-                          (t.find("/vehicle/") != std::string::npos ? " with --agents covering every vehicle" : ""));
+        throw ConfigError(path + ": does not allow " + need.identity + " to publish " + t + " " + c.fix(t));
     for (const std::string& t : need.subscribe)
       if (!allows(grant, "subscribe", t))
-        throw ConfigError(path + ": does not allow " + need.identity + " to subscribe to " + t + " " + c.fix() +
-                          (t.find("/vehicle/") != std::string::npos ? " with --agents covering every vehicle" : ""));
+        throw ConfigError(path + ": does not allow " + need.identity + " to subscribe to " + t + " " + c.fix(t));
     return;
   }
   throw ConfigError(path + ": no grant for " + subject + " " + c.fix());
