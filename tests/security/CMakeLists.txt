@@ -4,7 +4,7 @@
 add_executable(test_security test_security.cpp)
 target_link_libraries(test_security PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(test_security PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-kairos_reserve_domains(_security_domains 10)
+kairos_reserve_domains(_security_domains 15)
 target_compile_definitions(test_security PRIVATE
   KAIROS_TEST_DOMAIN_BASE=${_security_domains}
   KAIROS_BIN="$<TARGET_FILE:kairos>"

@@ -25,7 +25,8 @@ const std::string kBin = KAIROS_BIN;
 const std::string kAgent = KAIROS_AGENT_BIN;
 const std::string kProbe = KAIROS_PROBE_BIN;
 const std::string kScenario = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
-// Domains kDomainBase + 0..9, reserved for this binary (tests/security/CMakeLists.txt).
+// Domains kDomainBase + 0..14, reserved for this binary (tests/security/CMakeLists.txt);
+// ctest runs the cases in parallel, so no two cases share one.
 constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;
 std::string domain(int i) { return std::to_string(kDomainBase + i); }
 
@@ -63,10 +64,11 @@ RunResult kairos_run(const std::string& name, std::vector<std::string> extra) {
   return r;
 }
 
-// The plain lockstep run (Cyclone), the reference every secure run must equal.
-const std::string& plain_lockstep_csv() {
-  static const std::string csv = [] {
-    const RunResult r = kairos_run("security-plain", {"--dds", "cyclone", "--domain", domain(0)});
+// The plain lockstep run (Cyclone) on its own domain `dom`, the reference every
+// secure run must equal.
+const std::string& plain_lockstep_csv(int dom) {
+  static const std::string csv = [dom] {
+    const RunResult r = kairos_run("security-plain", {"--dds", "cyclone", "--domain", domain(dom)});
     EXPECT_EQ(r.proc.exit_code, 0) << r.proc.output;
     EXPECT_GT(r.csv.size(), 1000000u);
     return r.csv;
@@ -74,10 +76,10 @@ const std::string& plain_lockstep_csv() {
   return csv;
 }
 
-void expect_secure_run_equals_plain(const RunResult& r) {
+void expect_secure_run_equals_plain(const RunResult& r, int plain_dom) {
   ASSERT_EQ(r.proc.exit_code, 0) << r.proc.output;
   ASSERT_GT(r.csv.size(), 1000000u);
-  EXPECT_TRUE(r.csv == plain_lockstep_csv()) << "secure trajectory.csv differs from the plain lockstep run";
+  EXPECT_TRUE(r.csv == plain_lockstep_csv(plain_dom)) << "secure trajectory.csv differs from the plain lockstep run";
 }
 
 // Lines of text that are not empty.
@@ -142,11 +144,11 @@ TEST(SecurityInit, WritesAPrivateKeyPerIdentityAndLeastPrivilegeSignedPermission
 }
 
 TEST(SecureLockstep, CatchOnCycloneEqualsThePlainLockstepRunByteForByte) {
-  expect_secure_run_equals_plain(kairos_run("security-cyclone", {"--secure", pki(), "--dds", "cyclone", "--domain", domain(1)}));
+  expect_secure_run_equals_plain(kairos_run("security-cyclone", {"--secure", pki(), "--dds", "cyclone", "--domain", domain(1)}), 10);
 }
 
 TEST(SecureLockstep, CatchOnFastDdsEqualsThePlainLockstepRunByteForByte) {
-  expect_secure_run_equals_plain(kairos_run("security-fastdds", {"--secure", pki(), "--dds", "fastdds", "--domain", domain(2)}));
+  expect_secure_run_equals_plain(kairos_run("security-fastdds", {"--secure", pki(), "--dds", "fastdds", "--domain", domain(2)}), 11);
 }
 
 TEST(SecureLockstep, AParticipantWithoutCertificateSeesNoStateAndChangesNothing) {
@@ -160,7 +162,7 @@ TEST(SecureLockstep, AParticipantWithoutCertificateSeesNoStateAndChangesNothing)
   const RunResult r = kairos_run("security-intruder", {"--secure", pki(), "--dds", "cyclone", "--domain", domain(3)});
   const ProcessResult in = intruder.get();
   EXPECT_EQ(in.exit_code, 4) << "the plain intruder must time out without a single state: " << in.output;
-  expect_secure_run_equals_plain(r);
+  expect_secure_run_equals_plain(r, 12);
 }
 
 TEST(SecureLockstep, Agent1sIdentityCannotWriteVehicle0sCommand) {
@@ -175,7 +177,7 @@ TEST(SecureLockstep, Agent1sIdentityCannotWriteVehicle0sCommand) {
   const ProcessResult w = writer.get();
   EXPECT_EQ(w.exit_code, 3) << w.output;
   EXPECT_NE(w.output.find("not allowed by the permissions"), std::string::npos) << w.output;
-  expect_secure_run_equals_plain(r);
+  expect_secure_run_equals_plain(r, 13);
 }
 
 TEST(SecureProbe, TheMonitorReadsStatesAndIsRefusedAsAWriterOnEachVendor) {
