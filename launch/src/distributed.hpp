@@ -25,6 +25,7 @@ struct DistributedOptions {
   std::map<std::size_t, std::string> faults;  ///< agent id -> --fault spec (test hook)
   double timeout_s = 0.0;        ///< 0: derived from the scenario
   std::string controller;        ///< passed to every kairos-agent as --controller ("" = the scenario's)
+  std::string secure_dir;        ///< --secure DIR (absolute): DDS Security for every process
 };
 
 /// Parses "--only sim,planner,agents=0-3,agents=5" into the options; returns

@@ -34,12 +34,13 @@ const char* phase_name(std::uint8_t p) {
 }  // namespace
 
 Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
-                     std::uint64_t playout_steps)
+                     std::uint64_t playout_steps, const dds::Security& security)
     : n_(vehicles), domain_(domain), dt_s_(dt_s), envelope_(envelope), slots_(vehicles), agents_(vehicles), awaiting_(vehicles, 0) {
   if (playout_steps > 0)
     for (auto& sl : slots_) sl.playout.resize(playout_steps + kPlayoutSlack);
   dds::ParticipantOptions po;
   po.name = "kairos-sim";
+  po.security = security;
   p_ = dds::make_participant(vendor, domain, po);
   swarm_w_ = dds::topics::kSwarm.writer(*p_);
   plan_r_ = dds::topics::kPlan.reader(*p_);

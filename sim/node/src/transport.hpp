@@ -26,7 +26,7 @@ class Transport {
   /// Commands outside `envelope` are rejected (command_slot.hpp).
   /// playout_steps > 0: every slot keeps a playout ring (command_slot.hpp).
   Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
-            std::uint64_t playout_steps = 0);
+            std::uint64_t playout_steps = 0, const dds::Security& security = {});
   ~Transport();
   Transport(const Transport&) = delete;
   Transport& operator=(const Transport&) = delete;
