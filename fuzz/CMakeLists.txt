@@ -25,7 +25,8 @@ if(KAIROS_FUZZ)
   # The code under test, not only the targets, carries coverage and sanitizers
   # (not the DDS libraries: the backend plugins link them and the targets never
   # call them).
-  foreach(lib kairos_core kairos_plan kairos_wire kairos_scenario kairos_control kairos_pilot kairos_dynamics kairos_world
+  foreach(lib kairos_core kairos_plan kairos_wire kairos_scenario kairos_scenario_core kairos_scenario_sim
+          kairos_scenario_agent kairos_control kairos_pilot kairos_dynamics kairos_world
           kairos_record kairos_launch_cli kairos_agent_node kairos_node_common)
     if(TARGET ${lib})
       target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_san})

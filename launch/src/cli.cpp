@@ -9,6 +9,16 @@
 
 namespace kairos::launch {
 
+namespace {
+// User text quoted in an error message, with control characters shown as '?'
+// so that the message stays one line.
+std::string shown(std::string s) {
+  for (char& ch : s)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
+  return s;
+}
+}  // namespace
+
 std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   Cli c;
   CLI::App app{"kairos: time-parametrized cooperative quadrotor flight (quaternion SMC + TBG) over DDS"};
@@ -51,7 +61,7 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
       if (used != seed_text.size()) throw std::invalid_argument("trailing");
       opt.has_seed = true;
     } catch (const std::exception&) {
-      err << "kairos: --seed '" << seed_text << "' is not a whole number (use e.g. --seed 7)\n";
+      err << "kairos: --seed '" << shown(seed_text) << "' is not a whole number (use e.g. --seed 7)\n";
       return node::kExitUsage;
     }
   }
@@ -70,7 +80,7 @@ std::string apply_run_flags(Cli& c, std::size_t agents) {
       used = 0;
     }
     if (used != c.domain_text.size() || d < 0 || d > 232)
-      return "--domain '" + c.domain_text + "' is not a DDS domain id (use 0-232)";
+      return "--domain '" + shown(c.domain_text) + "' is not a DDS domain id (use 0-232)";
     dist.domain = d;
   }
   if (!c.only.empty()) {
@@ -87,7 +97,7 @@ std::string apply_run_flags(Cli& c, std::size_t agents) {
       id = SIZE_MAX;
     }
     if (colon == std::string::npos || id >= agents)
-      return "--fault '" + f + "' must be ID:SPEC with ID < " + std::to_string(agents);
+      return "--fault '" + shown(f) + "' must be ID:SPEC with ID < " + std::to_string(agents);
     dist.faults[id] = f.substr(colon + 1);
   }
   return "";
@@ -111,17 +121,17 @@ std::string parse_only(const std::string& spec, std::size_t n, DistributedOption
       std::size_t lo = 0, hi = 0;
       char dash = 0;
       std::stringstream rs(r);
-      if (!(rs >> lo)) return "--only: '" + part + "' is not agents=A or agents=A-B";
+      if (!(rs >> lo)) return "--only: '" + shown(part) + "' is not agents=A or agents=A-B";
       hi = lo;
       if (rs >> dash) {
-        if (dash != '-' || !(rs >> hi)) return "--only: '" + part + "' is not agents=A or agents=A-B";
+        if (dash != '-' || !(rs >> hi)) return "--only: '" + shown(part) + "' is not agents=A or agents=A-B";
       }
       if (hi < lo || hi >= n)
-        return "--only: agents " + r + " out of range: the run has " + std::to_string(n) + " agents (ids 0-" +
+        return "--only: agents " + shown(r) + " out of range: the run has " + std::to_string(n) + " agents (ids 0-" +
                std::to_string(n - 1) + ")";
       for (std::size_t i = lo; i <= hi; ++i) d.only_agents.insert(i);
     } else {
-      return "--only: unknown part '" + part + "' (use sim, planner, agents, agents=A-B)";
+      return "--only: unknown part '" + shown(part) + "' (use sim, planner, agents, agents=A-B)";
     }
   }
   return "";
