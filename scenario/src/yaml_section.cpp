@@ -47,7 +47,9 @@ bool Section::has(const std::string& key) const { return !absent(node_) && node_
 YAML::Node Section::get(const std::string& key) {
   used_.insert(key);
   if (absent(node_) || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-  return node_[key];
+  // The const lookup: yaml-cpp's non-const operator[] inserts an empty pair
+  // for every missing key, so each defaulted key grew the map it searches.
+  return static_cast<const YAML::Node&>(node_)[key];
 }
 
 double Section::number(const std::string& key, double fallback, double min, double max) {
