@@ -56,6 +56,18 @@ if(KAIROS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  if(KAIROS_SANITIZE)
+    # A sanitized test binary starts several times slower, and on a loaded
+    # machine gtest's build-time listing (5 s limit) timed out and failed the
+    # build. Sanitizer builds list the tests when ctest runs them (PRE_TEST)
+    # and give the listing a minute; a -D on the command line still wins.
+    if(NOT DEFINED CMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE)
+      set(CMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE PRE_TEST)
+    endif()
+    function(gtest_discover_tests target)
+      _gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 ${ARGN})
+    endfunction()
+  endif()
 endif()
 
 # Every component; a missing one is a configure error, never a smaller build.
