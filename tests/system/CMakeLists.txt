@@ -29,10 +29,20 @@ gtest_discover_tests(test_system_distributed TEST_FILTER "-SystemRealtime.*" PRO
 # retry: a real-time run meets its criteria only when the scheduler gives the
 # sim and agents their 1 ms ticks; a loaded machine can starve them for tens
 # of ms (a stale command held that long), which no test can prevent.
+# Sanitizer builds (KAIROS_SANITIZE) register the two real-time tests below
+# DISABLED, so ctest lists them as "Not Run (Disabled)": their catch criteria
+# hold only when every 1 ms tick is met, and a sanitizer slows kairos code
+# 2-15x, so they would measure the sanitizer, not the code. The real-time loop
+# still runs sanitized in Launcher.CtrlCStopsEveryChildWithinTwoSecondsAndKeepsTheData.
+if(KAIROS_SANITIZE)
+  set(_rt_disabled TRUE)
+else()
+  set(_rt_disabled FALSE)
+endif()
 if(TARGET kairos_dds_cyclone)  # the test is compiled with KAIROS_TEST_CYCLONE only
   add_test(NAME SystemRealtime.CatchAtTwiceRealTime
            COMMAND test_system_distributed --gtest_filter=SystemRealtime.CatchAtTwiceRealTime)
-  set_tests_properties(SystemRealtime.CatchAtTwiceRealTime PROPERTIES LABELS "system;retry" TIMEOUT 180)
+  set_tests_properties(SystemRealtime.CatchAtTwiceRealTime PROPERTIES LABELS "system;retry" TIMEOUT 180 DISABLED ${_rt_disabled})
 endif()
 
 # The same system through the `kairos run` launcher.
@@ -48,4 +58,4 @@ gtest_discover_tests(test_system_launcher TEST_FILTER "-LauncherRealtime.*" PROP
 # retry: as SystemRealtime above (scheduler timing of a real-time run).
 set(_rt LauncherRealtime.CatchOnEachVendorArrivesWithin1cmAndReportsCommandAges)
 add_test(NAME ${_rt} COMMAND test_system_launcher --gtest_filter=${_rt})
-set_tests_properties(${_rt} PROPERTIES LABELS "system;retry" TIMEOUT 300)
+set_tests_properties(${_rt} PROPERTIES LABELS "system;retry" TIMEOUT 300 DISABLED ${_rt_disabled})
