@@ -16,7 +16,7 @@
 //     Writes DIR/scale.json and DIR/scale.png.
 //
 //   kairos-bench network [--dds cyclone,fastdds] [--delays-ms 0,1,2,5,10,20,50] [--loss-pct 0,1,5] [--out DIR]
-//                        [--jitter-ms J] [--controller smc_tbg] [--playout auto|none|N]
+//                        [--jitter-ms J] [--controller smc_tbg|lee] [--playout auto|none|N]
 //     The realtime catch over network namespaces with delay and loss on the
 //     sim's link (network.cpp; root). Writes DIR/network.json, DIR/network.png.
 //
@@ -738,7 +738,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   net->add_option("--seed", no.seed, "relay loss seed base (default 1)");
   net->add_option("--jitter-ms", no.jitter_ms, "uniform +- jitter around each delay, each direction [ms] (default 0)");
-  net->add_option("--controller", no.controller, "the agents' controller (default smc_tbg)");
+  net->add_option("--controller", no.controller, "smc_tbg or lee: the agents' controller (default: the scenario's controller.type)");
   net->add_option("--playout", no.playout,
                   "playout delay of each point: auto (2 (delay + jitter) + 3 ms, in steps), none, or N steps "
                   "(default auto)");

@@ -105,6 +105,7 @@ Point run_point(const NetworkOptions& o, const std::string& bin, const std::stri
   std::vector<std::string> args{"/bin/bash", harness, "--bin", bin, "--src", KAIROS_SOURCE_DIR, "netpoint", spec,
                                 fmt(delay_ms), fmt(loss_pct), std::to_string(seed), o.scenario, fmt(o.jitter_ms)};
   if (playout_steps > 0) args.insert(args.end(), {"--playout-steps", std::to_string(playout_steps)});
+  if (!o.controller.empty()) args.insert(args.end(), {"--controller", o.controller});
   Child c(args, log, {"KN_WORK=" + dir});
   int rc = -1;
   const double t_end = mono_s() + timeout_s;
@@ -116,7 +117,7 @@ Point run_point(const NetworkOptions& o, const std::string& bin, const std::stri
   if (rc < 0) c.stop(std::chrono::milliseconds(15000));
   pt.j = json{{"dds", spec},           {"delay_ms", delay_ms},
               {"jitter_ms", o.jitter_ms}, {"loss_pct", loss_pct},
-              {"controller", o.controller}, {"playout_steps", playout_steps},
+              {"controller", o.controller.empty() ? "scenario" : o.controller}, {"playout_steps", playout_steps},
               {"relay_seed", seed},     {"log", log}};
   const std::string text = slurp(log);
   if (rc == 77) {
@@ -221,9 +222,8 @@ int cmd_network(const NetworkOptions& o_in, const std::atomic<bool>& stop) {
       if (l > 100) throw std::invalid_argument("--loss-pct: " + fmt(l) + " is above 100");
     if (!std::isfinite(o.jitter_ms) || o.jitter_ms < 0)
       throw std::invalid_argument("--jitter-ms: " + fmt(o.jitter_ms) + " is not a non-negative number of ms");
-    // controller.type (smc_tbg | lee) is not in this build's scenarios yet: only the shipped controller flies.
-    if (o.controller != "smc_tbg")
-      throw std::invalid_argument("--controller: '" + o.controller + "' is not available (this build flies smc_tbg)");
+    if (!o.controller.empty() && o.controller != "smc_tbg" && o.controller != "lee")
+      throw std::invalid_argument("--controller: '" + o.controller + "' is not a controller (smc_tbg or lee)");
     if (o.playout != "auto" && o.playout != "none") {
       char* end = nullptr;
       const long n = std::strtol(o.playout.c_str(), &end, 10);
@@ -274,7 +274,7 @@ int cmd_network(const NetworkOptions& o_in, const std::atomic<bool>& stop) {
              {"duration_s", sc.duration_s},
              {"mode", "realtime"},
              {"jitter_ms", o.jitter_ms},
-             {"controller", o.controller},
+             {"controller", o.controller.empty() ? "scenario" : o.controller},
              {"playout", o.playout},
              {"topology", "sim | planner | agent 0 | agent 1 in 4 network namespaces on one bridge; the sim's link "
                           "through kairos-netem (delay_ms one-way and loss_pct in each direction)"},

@@ -18,7 +18,7 @@ struct NetworkOptions {
   double point_timeout_s = 0.0;            ///< 0: scenario duration + 90 s
   unsigned seed = 1;                       ///< relay loss seed base (each point derives its own)
   double jitter_ms = 0.0;                  ///< uniform +- jitter around the delay, each direction [ms]
-  std::string controller = "smc_tbg";      ///< the agents' controller (smc_tbg until controller.type lands)
+  std::string controller;  ///< --controller for every `kairos run` (smc_tbg | lee); empty: the scenario's controller.type
   /// Playout delay of each point: "auto" (playout_steps_for: the loop delay
   /// 2 (d + jitter) plus kPlayoutMarginMs, in steps), "none" (the sim holds
   /// the newest command), or a number of steps.
