@@ -13,4 +13,20 @@ target_compile_definitions(test_security PRIVATE
   KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(test_security kairos kairos-sim kairos-agent kairos-planner kairos-dds-probe)
 kairos_warnings(test_security)
-gtest_discover_tests(test_security PROPERTIES LABELS security TIMEOUT 300)
+set(_fastdds_secure_catches
+    SecureLockstep.CatchOnFastDdsEqualsThePlainLockstepRunByteForByte
+    SecureLockstep.Agent1sIdentityCannotWriteVehicle0sCommand)
+list(JOIN _fastdds_secure_catches ":" _filter)
+gtest_discover_tests(test_security TEST_FILTER "-${_filter}" PROPERTIES LABELS security TIMEOUT 300)
+# retry: the two secure catches over Fast DDS. In 1 of 3 full suite runs on
+# the 2-core box (2026-12-17) one started beside the namespace tests and the
+# sim never authenticated agent 0 within its 60 s start timeout ("agent(s) not
+# ready: 0 (never seen); state/command topics of vehicle(s) 0 not matched"),
+# while the same case passes alone and the Cyclone secure catch never failed.
+# Suspected: Fast DDS 2.9.1's PKI-DH handshake, which resends a bounded number
+# of times and does not start again, under CPU starvation (not root-caused:
+# bench/FINDINGS.md "DDS Security"). Every refusal and bad-file case stays here.
+foreach(_t IN LISTS _fastdds_secure_catches)
+  add_test(NAME ${_t} COMMAND test_security --gtest_filter=${_t})
+  set_tests_properties(${_t} PROPERTIES LABELS "security;retry" TIMEOUT 300)
+endforeach()
