@@ -46,15 +46,19 @@ class Uniform {
 
 // A point uniform in the ball of radius r (rejection from the cube).
 Eigen::Vector3d in_ball(Uniform& rng, double r) {
-  auto U = [&] { return rng(-1.0, 1.0); };
   Eigen::Vector3d d;
-  do d = Eigen::Vector3d(U(), U(), U());
-  while (d.squaredNorm() > 1.0);
+  do {
+    // One draw per statement: the order of a call's arguments is unspecified,
+    // so Vector3d(rng(), rng(), rng()) could differ between compilers.
+    // z, y, x is the order GCC used for that call, which the recorded sweeps drew.
+    d.z() = rng(-1.0, 1.0);
+    d.y() = rng(-1.0, 1.0);
+    d.x() = rng(-1.0, 1.0);
+  } while (d.squaredNorm() > 1.0);
   return r * d;
 }
 
 scenario::InitialCondition random_ic(Uniform& rng, const scenario::Scenario& s, const Eigen::Vector3d& centre) {
-  auto U = [&](Uniform& r) { return r(); };
   scenario::InitialCondition ic;
   // Uniform in the 3 m ball around the centre, outside 0.5 m of it and above 0.2 m.
   for (int tries = 0;; ++tries) {
@@ -67,10 +71,10 @@ scenario::InitialCondition random_ic(Uniform& rng, const scenario::Scenario& s, 
   }
   ic.velocity_w_mps = in_ball(rng, kVelocityMaxMps);
   // Tilt magnitude uniform in [0, tilt_max] about a uniform horizontal axis.
-  const double tilt = s.spawn.tilt_max_deg * U(rng), dir = 2.0 * kPi * U(rng);
+  const double tilt = s.spawn.tilt_max_deg * rng(), dir = 2.0 * kPi * rng();
   ic.roll_deg = tilt * std::cos(dir);
   ic.pitch_deg = tilt * std::sin(dir);
-  ic.yaw_deg = s.spawn.yaw_max_deg * (2.0 * U(rng) - 1.0);
+  ic.yaw_deg = s.spawn.yaw_max_deg * (2.0 * rng() - 1.0);
   ic.rates_b_radps = in_ball(rng, s.spawn.rate_max_radps);
   return ic;
 }
@@ -126,7 +130,6 @@ Eigen::Matrix3d scale_principal_inertia(const Eigen::Matrix3d& j, const Eigen::V
 
 std::vector<Case> sample_cases(const scenario::Scenario& s, const Options& o) {
   Uniform rng(splitmix64(o.seed));
-  auto U = [](Uniform& r) { return r(); };
   const Eigen::Vector3d centre = spawn_centre(s);
   const double mlo = 1.0 - o.mass_spread, mhi = 1.0 + o.mass_spread;
   const double jlo = 1.0 - o.inertia_spread, jhi = 1.0 + o.inertia_spread;
@@ -149,7 +152,7 @@ std::vector<Case> sample_cases(const scenario::Scenario& s, const Options& o) {
       c.inertia_scale = Eigen::Vector3d::Constant(corners[i].j);
     } else {
       c.kind = "random";
-      auto scale = [&](double spread) { return 1.0 + spread * (2.0 * U(rng) - 1.0); };
+      auto scale = [&](double spread) { return 1.0 + spread * (2.0 * rng() - 1.0); };
       c.mass_scale = scale(o.mass_spread);
       c.inertia_scale.x() = scale(o.inertia_spread);
       c.inertia_scale.y() = scale(o.inertia_spread);
