@@ -68,6 +68,7 @@ struct Args {
   bool expect_all = false;
   bool handshake = false;
   bool prime = false;
+  bool any_sample = false;  // reader: a live run's samples, not the test pattern
   std::uint32_t vehicle = 0;
   std::string thrust = "nan";
   std::string secure, identity = "monitor";  // DDS Security (kairos security init DIR)
@@ -185,6 +186,10 @@ template <class T> int run_reader(kd::Participant& p, const Args& a, kd::QosProf
         std::printf("first_sample_ms=%.1f main_ms=%.1f\n", ms_since_exec(), ms_since_main());
         std::fflush(stdout);
       }
+      if (a.any_sample) {
+        if (++received >= a.count) break;
+        continue;
+      }
       const std::string bad = kd::pattern::mismatch(*s, a.keys);
       if (!bad.empty()) {
         std::fprintf(stderr, "probe reader: mismatch: %s\n", bad.c_str());
@@ -208,7 +213,7 @@ template <class T> int run_reader(kd::Participant& p, const Args& a, kd::QosProf
       if (idx + a.keys > last) got_last.insert(key);
       if (got_last.size() >= keys_expected) break;
     }
-    if (got_last.size() >= keys_expected) {
+    if (got_last.size() >= keys_expected || (a.any_sample && received >= a.count)) {
       std::printf("probe reader: ok, received %" PRIu64 " samples\n", received);
       std::fflush(stdout);
       // --stay-ms: keep the participant (and its acknowledgements) up until
@@ -361,6 +366,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--peers", a.peers, "discover: total number of participants (including this one)");
   app.add_flag("--expect-all", a.expect_all, "reader: every sample, in order, none lost");
+  app.add_flag("--any-sample", a.any_sample, "reader: accept any --count samples (a live run's), do not check the test pattern");
   app.add_flag("--handshake", a.handshake,
                "writer and reader: write only once the reader has matched the writer (it says so on <topic>/ready)");
   app.add_flag("--prime", a.prime,

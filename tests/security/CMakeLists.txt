@@ -14,18 +14,18 @@ target_compile_definitions(test_security PRIVATE
 add_dependencies(test_security kairos kairos-sim kairos-agent kairos-planner kairos-dds-probe)
 kairos_warnings(test_security)
 set(_fastdds_secure_catches
-    SecureLockstep.CatchOnFastDdsEqualsThePlainLockstepRunByteForByte
-    SecureLockstep.Agent1sIdentityCannotWriteVehicle0sCommand)
+    SecureLockstep.CatchOnFastDdsEqualsThePlainLockstepRunByteForByte)
 list(JOIN _fastdds_secure_catches ":" _filter)
 gtest_discover_tests(test_security TEST_FILTER "-${_filter}" PROPERTIES LABELS security TIMEOUT 300)
-# retry: the two secure catches over Fast DDS. In 1 of 3 full suite runs on
-# the 2-core box (2026-12-17) one started beside the namespace tests and the
-# sim never authenticated agent 0 within its 60 s start timeout ("agent(s) not
-# ready: 0 (never seen); state/command topics of vehicle(s) 0 not matched"),
-# while the same case passes alone and the Cyclone secure catch never failed.
-# Suspected: Fast DDS 2.9.1's PKI-DH handshake, which resends a bounded number
-# of times and does not start again, under CPU starvation (not root-caused:
-# bench/FINDINGS.md "DDS Security"). Every refusal and bad-file case stays here.
+# retry: the secure catch over Fast DDS. In loops beside a loaded box (load
+# 14-27 on 2 cores, 2026-12-17) every secure Fast DDS catch failed about one
+# try in eight, whether or not another participant joined: some participants
+# never finish their secure start within the 60 s start timeout ("agent(s)
+# not ready: 1 (never seen); state/command topics of vehicle(s) 1 not
+# matched", or the planner matching nobody), and once a participant joining
+# mid-run cost agent 0 its liveliness. Fast DDS 2.9.1's secure discovery under
+# CPU starvation; the Cyclone secure catches never failed (bench/FINDINGS.md
+# "DDS Security"). The refusal cases, on both vendors, stay first-try.
 foreach(_t IN LISTS _fastdds_secure_catches)
   add_test(NAME ${_t} COMMAND test_security --gtest_filter=${_t})
   set_tests_properties(${_t} PROPERTIES LABELS "security;retry" TIMEOUT 300)

@@ -165,19 +165,42 @@ TEST(SecureLockstep, AParticipantWithoutCertificateSeesNoStateAndChangesNothing)
   expect_secure_run_equals_plain(r, 12);
 }
 
+// Agent 1's identity is valid (a participant holding it reads vehicle 1's
+// states from the running sim) yet may not write vehicle 0's command, and the
+// run does not change. The writer joins only once that reader has seen the
+// run stepping. On Cyclone: the refusal is each participant's own access
+// control, the same on both vendors (the Fast DDS case below); the Fast DDS
+// secure catch itself is in label retry (CMakeLists.txt).
 TEST(SecureLockstep, Agent1sIdentityCannotWriteVehicle0sCommand) {
-  auto writer = std::async(std::launch::async, [] {
-    std::this_thread::sleep_for(1s);  // the run is under way
-    return run_process({kProbe, "--secure", pki(), "--identity", "agent-1", "--dds", "fastdds", "--domain", domain(4),
-                        "--role", "writer", "--type", "command", "--topic", "kairos/vehicle/0/command", "--count", "1000",
-                        "--period-us", "1000", "--timeout-ms", "5000"},
-                       60s);
+  auto probes = std::async(std::launch::async, [] {
+    const ProcessResult member =
+        run_process({kProbe, "--secure", pki(), "--identity", "agent-1", "--dds", "cyclone", "--domain", domain(4),
+                     "--role", "reader", "--type", "state", "--topic", "kairos/vehicle/1/state", "--count", "1",
+                     "--any-sample", "--timeout-ms", "120000"},
+                    150s);
+    const ProcessResult writer =
+        run_process({kProbe, "--secure", pki(), "--identity", "agent-1", "--dds", "cyclone", "--domain", domain(4),
+                     "--role", "writer", "--type", "command", "--topic", "kairos/vehicle/0/command", "--count", "1000",
+                     "--period-us", "1000", "--timeout-ms", "5000"},
+                    60s);
+    return std::make_pair(member, writer);
   });
-  const RunResult r = kairos_run("security-agent1", {"--secure", pki(), "--dds", "fastdds", "--domain", domain(4)});
-  const ProcessResult w = writer.get();
+  const RunResult r = kairos_run("security-agent1", {"--secure", pki(), "--dds", "cyclone", "--domain", domain(4)});
+  const auto [member, writer] = probes.get();
+  EXPECT_EQ(member.exit_code, 0) << member.output;
+  EXPECT_EQ(writer.exit_code, 3) << writer.output;
+  EXPECT_NE(writer.output.find("not allowed by the permissions"), std::string::npos) << writer.output;
+  expect_secure_run_equals_plain(r, 13);
+}
+
+TEST(SecureProbe, Agent1sIdentityIsRefusedAsVehicle0sCommandWriterOnFastDds) {
+  const ProcessResult w =
+      run_process({kProbe, "--secure", pki(), "--identity", "agent-1", "--dds", "fastdds", "--domain", domain(14),
+                   "--role", "writer", "--type", "command", "--topic", "kairos/vehicle/0/command", "--count", "1",
+                   "--timeout-ms", "2000"},
+                  30s);
   EXPECT_EQ(w.exit_code, 3) << w.output;
   EXPECT_NE(w.output.find("not allowed by the permissions"), std::string::npos) << w.output;
-  expect_secure_run_equals_plain(r, 13);
 }
 
 TEST(SecureProbe, TheMonitorReadsStatesAndIsRefusedAsAWriterOnEachVendor) {

@@ -16,9 +16,13 @@ using namespace std::chrono_literals;
 namespace {
 // Before blaming the silent agents for a liveliness loss, they must stay
 // silent this long (and the alive count must still be short). On a starved
-// host a live agent's 400 ms lease can lapse and come back; 300 ms of silence
-// on top keeps such an agent flying, while a dead one is still named within
-// ~0.7 s of its death (lease + grace).
+// host a live agent's 400 ms lease can lapse and come back. In real time
+// 300 ms of silence on top keeps such an agent flying while a dead one is
+// still named within ~0.7 s of its death (lease + grace). In lockstep the sim
+// waits for the answer anyway, so naming a death later costs only wall time,
+// never a step: half the step timeout (1 s by default; a silent agent whose
+// lease holds is named hung at the full timeout) keeps agents starved for
+// longer (seen at load 27 on 2 cores: both agents' leases lapsed at once).
 constexpr std::int64_t kDeathGraceNs = 300'000'000;
 constexpr std::int64_t kResendNs = 100'000'000;  // lockstep: re-send an unanswered state after this
 constexpr std::int64_t kMaxWaitNs = 20'000'000;  // every wait re-checks stop and the losses this often
@@ -27,10 +31,10 @@ constexpr std::int64_t kMaxWaitNs = 20'000'000;  // every wait re-checks stop an
 // see ages beyond the playout of at most 13-31 steps, outages 100+ steps.
 constexpr std::uint64_t kStaleTorqueSteps = 32;
 
-loss::LossPolicy loss_policy(int step_timeout_ms) {
+loss::LossPolicy loss_policy(Mode mode, int step_timeout_ms) {
   loss::LossPolicy p;
-  p.grace_ns = kDeathGraceNs;
   p.step_timeout_ns = static_cast<std::int64_t>(step_timeout_ms) * 1'000'000;
+  p.grace_ns = mode == Mode::kLockstep ? std::max(kDeathGraceNs, p.step_timeout_ns / 2) : kDeathGraceNs;
   return p;
 }
 }  // namespace
@@ -44,7 +48,7 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop)
       initial_(scenario::initial_states(o_.scenario, n_, o_.seed)),
       world_(std::make_unique<world::World>(scenario::world_config(o_.scenario, initial_, o_.seed))),
       transport_(o_.vendor, o_.domain, n_, o_.scenario.dt_s, envelope_for(o_.scenario.airframe), o_.playout_steps, o_.security),
-      detector_(n_, loss_policy(o_.step_timeout_ms)),
+      detector_(n_, loss_policy(o_.mode, o_.step_timeout_ms)),
       stats_(n_, !o_.latency_out.empty(), static_cast<std::size_t>(steps_ + 1) * n_),
       commands_(n_),
       truth_(n_),
