@@ -28,6 +28,23 @@ function(kairos_reserve_domains var count)
   set(${var} ${_first} PARENT_SCOPE)
 endfunction()
 
+# ctest TIMEOUTs in the labels the sanitizer builds run (unit, inprocess,
+# system) are written for the normal build; kairos_timeout(<var> <seconds>)
+# sets <var> to them stretched as the sanitizers slow the code (TSan 5-15x,
+# ASan about 2x). The same factor reaches the tests' own per-process bounds
+# as KAIROS_TEST_TIMEOUT_SCALE (sanitizers/sanitizers.cmake).
+if(KAIROS_SANITIZE MATCHES "thread")
+  set(KAIROS_TEST_TIMEOUT_SCALE 4)
+elseif(KAIROS_SANITIZE)
+  set(KAIROS_TEST_TIMEOUT_SCALE 2)
+else()
+  set(KAIROS_TEST_TIMEOUT_SCALE 1)
+endif()
+function(kairos_timeout var seconds)
+  math(EXPR _t "${seconds} * ${KAIROS_TEST_TIMEOUT_SCALE}")
+  set(${var} ${_t} PARENT_SCOPE)
+endfunction()
+
 foreach(dir unit inprocess dds system distributed bench boundaries install record security)
   add_subdirectory(${dir})
 endforeach()

@@ -1,4 +1,5 @@
 # In-process scenario runs through the real `kairos` command line.
+kairos_timeout(_timeout_300 300)
 add_executable(test_inprocess_runs test_inprocess_runs.cpp)
 target_link_libraries(test_inprocess_runs PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(test_inprocess_runs PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
@@ -6,7 +7,7 @@ target_compile_definitions(test_inprocess_runs PRIVATE KAIROS_BIN="$<TARGET_FILE
                            KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(test_inprocess_runs kairos)
 kairos_warnings(test_inprocess_runs)
-gtest_discover_tests(test_inprocess_runs PROPERTIES LABELS "inprocess" TIMEOUT 300)
+gtest_discover_tests(test_inprocess_runs PROPERTIES LABELS "inprocess" TIMEOUT ${_timeout_300})
 
 # `kairos sweep` end to end (small sweeps), and its case runner against `kairos run`.
 add_executable(test_sweep_runs test_sweep_runs.cpp)
@@ -16,7 +17,7 @@ target_compile_definitions(test_sweep_runs PRIVATE KAIROS_BIN="$<TARGET_FILE:kai
                            KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(test_sweep_runs kairos)
 kairos_warnings(test_sweep_runs)
-gtest_discover_tests(test_sweep_runs PROPERTIES LABELS "inprocess" TIMEOUT 300)
+gtest_discover_tests(test_sweep_runs PROPERTIES LABELS "inprocess" TIMEOUT ${_timeout_300})
 # The controller choice (--controller smc_tbg|lee) through the `kairos` command line.
 add_executable(test_controllers test_controllers.cpp)
 target_link_libraries(test_controllers PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
@@ -25,4 +26,4 @@ target_compile_definitions(test_controllers PRIVATE KAIROS_BIN="$<TARGET_FILE:ka
                            KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(test_controllers kairos)
 kairos_warnings(test_controllers)
-gtest_discover_tests(test_controllers PROPERTIES LABELS "inprocess" TIMEOUT 300)
+gtest_discover_tests(test_controllers PROPERTIES LABELS "inprocess" TIMEOUT ${_timeout_300})

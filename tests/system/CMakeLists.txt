@@ -2,6 +2,8 @@
 # started directly, each under a timeout, each test on its own DDS domain
 # (kairos_reserve_domains: one id per test case, the binary gets the first as
 # KAIROS_TEST_DOMAIN_BASE) so that tests run in parallel. Label: system.
+kairos_timeout(_timeout_180 180)
+kairos_timeout(_timeout_300 300)
 if(NOT TARGET kairos-sim OR NOT TARGET kairos-agent OR NOT TARGET kairos-planner OR NOT TARGET kairos)
   return()
 endif()
@@ -25,7 +27,7 @@ if(TARGET kairos_dds_cyclone)
 endif()
 add_dependencies(test_system_distributed kairos-sim kairos-agent kairos-planner kairos kairos-dds-probe)
 kairos_warnings(test_system_distributed)
-gtest_discover_tests(test_system_distributed TEST_FILTER "-SystemRealtime.*" PROPERTIES LABELS system TIMEOUT 180)
+gtest_discover_tests(test_system_distributed TEST_FILTER "-SystemRealtime.*" PROPERTIES LABELS system TIMEOUT ${_timeout_180})
 # retry: a real-time run meets its criteria only when the scheduler gives the
 # sim and agents their 1 ms ticks; a loaded machine can starve them for tens
 # of ms (a stale command held that long), which no test can prevent.
@@ -42,7 +44,7 @@ endif()
 if(TARGET kairos_dds_cyclone)  # the test is compiled with KAIROS_TEST_CYCLONE only
   add_test(NAME SystemRealtime.CatchAtTwiceRealTime
            COMMAND test_system_distributed --gtest_filter=SystemRealtime.CatchAtTwiceRealTime)
-  set_tests_properties(SystemRealtime.CatchAtTwiceRealTime PROPERTIES LABELS "system;retry" TIMEOUT 180 DISABLED ${_rt_disabled})
+  set_tests_properties(SystemRealtime.CatchAtTwiceRealTime PROPERTIES LABELS "system;retry" TIMEOUT ${_timeout_180} DISABLED ${_rt_disabled})
 endif()
 
 # The same system through the `kairos run` launcher.
@@ -54,11 +56,11 @@ target_compile_definitions(test_system_launcher PRIVATE KAIROS_TEST_DOMAIN_BASE=
                            KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(test_system_launcher kairos kairos-sim kairos-agent kairos-planner)
 kairos_warnings(test_system_launcher)
-gtest_discover_tests(test_system_launcher TEST_FILTER "-LauncherRealtime.*" PROPERTIES LABELS system TIMEOUT 300)
+gtest_discover_tests(test_system_launcher TEST_FILTER "-LauncherRealtime.*" PROPERTIES LABELS system TIMEOUT ${_timeout_300})
 # retry: as SystemRealtime above (scheduler timing of a real-time run).
 set(_rt LauncherRealtime.CatchOnEachVendorArrivesWithin1cmAndReportsCommandAges)
 add_test(NAME ${_rt} COMMAND test_system_launcher --gtest_filter=${_rt})
-set_tests_properties(${_rt} PROPERTIES LABELS "system;retry" TIMEOUT 300 DISABLED ${_rt_disabled})
+set_tests_properties(${_rt} PROPERTIES LABELS "system;retry" TIMEOUT ${_timeout_300} DISABLED ${_rt_disabled})
 
 # --controller lee over DDS (lockstep, Cyclone by default): equals the in-process Lee run.
 add_executable(test_system_controller_lee test_controller_lee.cpp)
@@ -69,4 +71,4 @@ target_compile_definitions(test_system_controller_lee PRIVATE KAIROS_TEST_DOMAIN
                            KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(test_system_controller_lee kairos kairos-sim kairos-agent kairos-planner)
 kairos_warnings(test_system_controller_lee)
-gtest_discover_tests(test_system_controller_lee PROPERTIES LABELS system TIMEOUT 300)
+gtest_discover_tests(test_system_controller_lee PROPERTIES LABELS system TIMEOUT ${_timeout_300})
