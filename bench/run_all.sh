@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs the benchmarks of the README's results table back to back (about 20 min
-# on 2 cores, 30 with Fast DDS at N = 64; nothing else should run meanwhile)
+# on 2 cores, 30 with Fast DDS at N = 64, plus ~15 for the security runs;
+# nothing else should run meanwhile)
 # and prints the table. Each benchmark's exit code is reported; the table
 # says which targets are met.
 #
@@ -20,6 +21,12 @@ for v in cyclone fastdds; do
 done
 run scale --dds cyclone --mode realtime --raw --agents 1,2,4,8,16 --out "$OUT/scale-cyclone-realtime"
 run scale --dds fastdds --mode realtime --agents 1,4,16 --out "$OUT/scale-fastdds-realtime"
+# DDS Security (issue 13): off / SIGN / ENCRYPT interleaved in one run per vendor.
+for v in cyclone fastdds; do
+  run latency --dds "$v" --samples 3000 --rounds 3 --security off,sign,encrypt --out "$OUT/latency-security-$v"
+  run scale --dds "$v" --agents 1,16 --security off,sign,encrypt --out "$OUT/scale-security-$v"
+done
 /usr/bin/python3 "$ROOT/bench/results_table.py" "$OUT"/latency-cyclone "$OUT"/latency-fastdds \
   "$OUT"/scale-cyclone-lockstep "$OUT"/scale-fastdds-lockstep "$OUT"/scale-cyclone-realtime "$OUT"/scale-fastdds-realtime \
+  "$OUT"/latency-security-cyclone "$OUT"/latency-security-fastdds "$OUT"/scale-security-cyclone "$OUT"/scale-security-fastdds \
   | tee "$OUT/results.md"

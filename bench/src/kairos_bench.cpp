@@ -1,6 +1,6 @@
 // kairos-bench: transport benchmarks of the real processes.
 //
-//   kairos-bench latency [--dds V] [--samples N] [--rounds R] [--out DIR]
+//   kairos-bench latency [--dds V] [--samples N] [--rounds R] [--security off,sign,encrypt] [--out DIR]
 //     The closed loop kairos-sim <-> kairos-agent (lockstep, 1 vehicle): per
 //     step the time from the sim writing VehicleState k to the sim holding
 //     the agent's Command answering k (the sim's --latency-out record), and,
@@ -9,11 +9,15 @@
 //     QoS and process layout (kairos-bench-raw-<vendor>). Then Cyclone's
 //     ddsperf ping/pong as an outside reference. Writes DIR/latency.json,
 //     DIR/latency_samples.csv, DIR/latency_cdf.png.
+//     --security: the kairos side at each DDS Security level (interleaved in
+//     every round; by_security in latency.json); the raw side stays plain.
 //
-//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--out DIR]
+//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--security L,...] [--out DIR]
 //     For each N: `kairos run scenarios/catch.yaml --agents N --dds V --mode M
 //     --no-plot --out DIR/N`, sampling VmRSS of the kairos-agent processes.
-//     Writes DIR/scale.json and DIR/scale.png.
+//     Writes DIR/scale.json and DIR/scale.png. --security: each N at every
+//     level (`kairos run --secure`), points carry "security" and
+//     rtf_ratio_over_off.
 //
 //   kairos-bench network [--dds cyclone,fastdds] [--delays-ms 0,1,2,5,10,20,50] [--loss-pct 0,1,5] [--out DIR]
 //                        [--jitter-ms J] [--controller smc_tbg|lee] [--playout auto|none|N]
@@ -39,6 +43,7 @@
 #include <thread>
 #include <vector>
 
+#include "kairos/security/security.hpp"
 #include "network.hpp"
 #include "proc.hpp"
 
@@ -76,10 +81,69 @@ struct DomainRange {
   int base = 200, count = 33, next = 0;  // default 200..232, above the test suite's ids
 };
 DomainRange g_domains;
-int fresh_domain() {
-  const int d = g_domains.base + g_domains.next;
-  g_domains.next = (g_domains.next + 1) % g_domains.count;
-  return d;
+// A secure run needs an id <= security::kMaxSecureDomainId (main() refuses a
+// range without one when --security asks for a protected level).
+int fresh_domain(bool secure = false) {
+  for (int i = 0; i < g_domains.count; ++i) {
+    const int d = g_domains.base + g_domains.next;
+    g_domains.next = (g_domains.next + 1) % g_domains.count;
+    if (!secure || d <= kairos::security::kMaxSecureDomainId) return d;
+  }
+  return g_domains.base;
+}
+
+// --security off,sign,encrypt: the DDS Security levels a benchmark compares,
+// interleaved in one run. Each protected level runs with a PKI that
+// `kairos security init --protection L` (security::init) writes under the
+// output directory; "off" is the plain run.
+std::vector<std::string> parse_security(const std::string& list) {
+  std::vector<std::string> v;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    if (item != "off" && item != "sign" && item != "encrypt")
+      throw std::invalid_argument("--security '" + list + "': each level must be off, sign or encrypt (e.g. off,sign,encrypt)");
+    if (std::find(v.begin(), v.end(), item) != v.end())
+      throw std::invalid_argument("--security '" + list + "' names " + item + " twice");
+    v.push_back(item);
+  }
+  if (v.empty()) throw std::invalid_argument("--security is empty: give off, sign, encrypt or a list of them");
+  return v;
+}
+bool any_secure(const std::vector<std::string>& levels) {
+  return std::any_of(levels.begin(), levels.end(), [](const std::string& l) { return l != "off"; });
+}
+// The security directory of each level ("" for off) for `agents` vehicles,
+// made in out/pki-<level>. Throws security::ConfigError.
+std::map<std::string, std::string> make_pkis(const std::vector<std::string>& levels, const std::string& out,
+                                             std::size_t agents) {
+  std::map<std::string, std::string> dirs;
+  for (const std::string& l : levels) {
+    if (l == "off") {
+      dirs[l] = "";
+      continue;
+    }
+    kairos::security::InitOptions io;
+    io.dir = absolute(out) + "/pki-" + l;
+    io.agents = agents;
+    io.days = 2;
+    io.protection = l == "sign" ? kairos::security::Protection::Sign : kairos::security::Protection::Encrypt;
+    kairos::security::init(io);
+    dirs[l] = io.dir;
+  }
+  return dirs;
+}
+// The rtps_protection_kind the governance document of `dir` declares (what
+// the processes actually ran with), "NONE" for a plain run.
+std::string protection_kind(const std::string& dir) {
+  if (dir.empty()) return "NONE";
+  const std::string g = kb::slurp(dir + "/governance.xml");
+  const std::string tag = "<rtps_protection_kind>";
+  const auto p = g.find(tag);
+  if (p == std::string::npos) return "?";
+  const auto e = g.find('<', p + tag.size());
+  return g.substr(p + tag.size(), e - p - tag.size());
 }
 
 struct Pct {
@@ -130,6 +194,7 @@ struct LatencyOptions {
   double ddsperf_s = 5.0;
   double timeout_s = 120.0;
   bool keep_runs = true;
+  std::string security = "off";  // levels of the kairos side (parse_security); the raw side is always plain
 };
 
 // A copy of the scenario whose run yields `steps_wanted` lockstep steps
@@ -188,21 +253,25 @@ struct RunResult {
   std::vector<std::uint64_t> steps;
 };
 
-// One kairos closed-loop run: sim + planner + 1 agent, lockstep.
+// One kairos closed-loop run: sim + planner + 1 agent, lockstep; secure with
+// the identities of secure_dir unless it is "".
 RunResult run_kairos(const LatencyOptions& o, const std::string& bin, const std::string& scen, const std::string& dir,
-                     bool latency_out) {
+                     bool latency_out, const std::string& secure_dir) {
   RunResult r;
   kb::make_dirs(dir);
-  const std::string d = std::to_string(fresh_domain());
+  const std::string d = std::to_string(fresh_domain(!secure_dir.empty()));
   const std::string csv = dir + "/latency.csv";
   std::vector<std::string> sim{bin + "/kairos-sim", "--scenario", scen, "--agents", "1", "--mode", "lockstep",
                                "--dds", o.dds, "--domain", d, "--out", dir};
   if (latency_out) sim.insert(sim.end(), {"--latency-out", csv});
+  std::vector<std::string> planner{bin + "/kairos-planner", "--scenario", scen, "--agents", "1", "--dds", o.dds, "--domain", d,
+                                   "--out", dir};
+  std::vector<std::string> agent{bin + "/kairos-agent", "--id", "0", "--scenario", scen, "--dds", o.dds, "--domain", d};
+  if (!secure_dir.empty())
+    for (auto* a : {&sim, &planner, &agent}) a->insert(a->end(), {"--secure", secure_dir});
   kb::Child cs(sim, dir + "/sim.log");
-  kb::Child cp({bin + "/kairos-planner", "--scenario", scen, "--agents", "1", "--dds", o.dds, "--domain", d, "--out", dir},
-               dir + "/planner.log");
-  kb::Child ca({bin + "/kairos-agent", "--id", "0", "--scenario", scen, "--dds", o.dds, "--domain", d},
-               dir + "/agent.log");
+  kb::Child cp(planner, dir + "/planner.log");
+  kb::Child ca(agent, dir + "/agent.log");
   const double t_end = kb::mono_s() + o.timeout_s;
   int rc = -1;
   while (kb::mono_s() < t_end && !g_stop.load()) {
@@ -339,6 +408,8 @@ int cmd_latency(const LatencyOptions& o_in) {
       return 2;
     }
   }
+  const std::vector<std::string> levels = parse_security(o.security);
+  const std::map<std::string, std::string> pki = make_pkis(levels, o.out, 1);
   const bool latency_out = sim_has_latency_out(bin);
   if (!latency_out)
     std::fprintf(stderr, "kairos-bench: kairos-sim has no --latency-out: kairos figures come from the RTT histogram in "
@@ -350,37 +421,46 @@ int cmd_latency(const LatencyOptions& o_in) {
     std::fprintf(stderr, "kairos-bench: %s\n", err.c_str());
     return 3;
   }
-  std::vector<std::int64_t> kairos_all, raw_all;
+  // The sides of a round: kairos at each security level, then raw.
+  std::vector<std::string> sides = levels;
+  sides.push_back("raw");
+  auto source = [](const std::string& side) -> std::string {
+    if (side == "raw" || side == "off") return side == "raw" ? "raw" : "kairos";
+    return "kairos-" + side;
+  };
+  std::map<std::string, std::vector<std::int64_t>> all;   // per side
+  std::map<std::string, json> hist_fallback;              // per level: arrays of metrics.json percentiles
   std::ofstream samples(o.out + "/latency_samples.csv");
   samples << "source,round,step,rtt_ns\n";
   json rounds = json::array();
-  json hist_fallback = json::array();
   for (int r = 0; r < o.rounds && !g_stop.load(); ++r) {
-    // Alternate the order (K R, R K, K R, ...) so that drift cancels.
-    const bool kairos_first = r % 2 == 0;
-    for (int half = 0; half < 2; ++half) {
-      const bool do_kairos = (half == 0) == kairos_first;
-      const std::string rd = o.out + "/runs/" + std::to_string(r) + (do_kairos ? "-kairos" : "-raw");
+    // Alternate the order (K R, R K, K R, ...; with several levels K1 K2 R, R K2 K1, ...) so that drift cancels.
+    std::vector<std::string> order = sides;
+    if (r % 2 == 1) std::reverse(order.begin(), order.end());
+    for (const std::string& side : order) {
+      const bool do_kairos = side != "raw";
+      const std::string src = source(side);
+      const std::string rd = o.out + "/runs/" + std::to_string(r) + "-" + src;
       std::fprintf(stderr, "kairos-bench latency %s: round %d/%d %s (%ld samples)...\n", o.dds.c_str(), r + 1, o.rounds,
-                   do_kairos ? "kairos" : "raw", per_round);
-      const RunResult res = do_kairos ? run_kairos(o, bin, scen, rd, latency_out) : run_raw(o, bin, per_round, rd);
+                   src.c_str(), per_round);
+      const RunResult res = do_kairos ? run_kairos(o, bin, scen, rd, latency_out, pki.at(side)) : run_raw(o, bin, per_round, rd);
       if (!res.ok) {
-        std::fprintf(stderr, "kairos-bench: %s round %d failed: %s\n", do_kairos ? "kairos" : "raw", r + 1, res.error.c_str());
+        std::fprintf(stderr, "kairos-bench: %s round %d failed: %s\n", src.c_str(), r + 1, res.error.c_str());
         return 2;
       }
-      auto& all = do_kairos ? kairos_all : raw_all;
-      all.insert(all.end(), res.rtt_ns.begin(), res.rtt_ns.end());
+      all[side].insert(all[side].end(), res.rtt_ns.begin(), res.rtt_ns.end());
       for (std::size_t i = 0; i < res.rtt_ns.size(); ++i)
-        samples << (do_kairos ? "kairos" : "raw") << ',' << r << ',' << res.steps[i] << ',' << res.rtt_ns[i] << '\n';
+        samples << src << ',' << r << ',' << res.steps[i] << ',' << res.rtt_ns[i] << '\n';
       const Pct p = percentiles(res.rtt_ns);
-      json jr{{"round", r}, {"source", do_kairos ? "kairos" : "raw"}, {"rtt_us", pct_json(p)}};
+      json jr{{"round", r}, {"source", src}, {"rtt_us", pct_json(p)}};
+      if (do_kairos) jr["security"] = side;
       if (do_kairos && !latency_out) {
         std::ifstream mf(rd + "/metrics.json");
         const json m = json::parse(mf, nullptr, false);
         if (!m.is_discarded())
           jr["metrics_rtt_us"] = {{"p50", m.value("command_rtt_p50_us", 0.0)}, {"p99", m.value("command_rtt_p99_us", 0.0)},
                                   {"max", m.value("command_rtt_max_us", 0.0)}};
-        hist_fallback.push_back(jr["metrics_rtt_us"]);
+        hist_fallback[side].push_back(jr["metrics_rtt_us"]);
       }
       rounds.push_back(jr);
       std::fprintf(stderr, "  -> p50 %.1f us p99 %.1f us\n", p.p50, p.p99);
@@ -390,45 +470,69 @@ int cmd_latency(const LatencyOptions& o_in) {
   if (g_stop.load()) return 130;
   std::fprintf(stderr, "kairos-bench latency: ddsperf reference...\n");
   const json dp = run_ddsperf(o, o.out);
-  const Pct pk = percentiles(kairos_all), pr = percentiles(raw_all);
-  json j;
-  j["dds"] = o.dds;
-  j["samples"] = std::min(pk.n, pr.n);
-  j["samples_kairos"] = pk.n;
-  j["samples_raw"] = pr.n;
-  j["rounds"] = o.rounds;
-  j["warmup_per_run"] = o.warmup;
-  j["kairos_rtt_us"] = pct_json(pk);
-  j["raw_rtt_us"] = pct_json(pr);
-  if (!latency_out) {
+  const Pct pr = percentiles(all["raw"]);
+  // The kairos side at one level: percentiles, and ratios to raw (and to the plain kairos side when "off" ran).
+  auto kairos_rtt = [&](const std::string& level) -> json {
+    if (latency_out) return pct_json(percentiles(all[level]));
     // Fallback: median over rounds of the sim's histogram percentiles.
     auto med = [&](const char* key) {
       std::vector<double> v;
-      for (const auto& h : hist_fallback) v.push_back(h.value(key, 0.0));
+      for (const auto& h : hist_fallback[level]) v.push_back(h.value(key, 0.0));
       std::sort(v.begin(), v.end());
       return v.empty() ? 0.0 : v[v.size() / 2];
     };
-    j["kairos_rtt_us"] = {{"p50", med("p50")}, {"p90", nullptr}, {"p99", med("p99")}, {"max", med("max")},
-                          {"source", "metrics.json command_rtt_*_us (sim histogram), median over rounds"}};
+    return {{"p50", med("p50")}, {"p90", nullptr}, {"p99", med("p99")}, {"max", med("max")},
+            {"source", "metrics.json command_rtt_*_us (sim histogram), median over rounds"}};
+  };
+  json by_security = json::array();
+  for (const std::string& l : levels) {
+    const json k = kairos_rtt(l);
+    json e{{"security", l}, {"protection_kind", protection_kind(pki.at(l))}, {"kairos_rtt_us", k},
+           {"samples_kairos", all[l].size()},
+           {"ratio_p50", pr.p50 > 0 ? k["p50"].get<double>() / pr.p50 : 0.0},
+           {"ratio_p99", pr.p99 > 0 ? k["p99"].get<double>() / pr.p99 : 0.0}};
+    if (pki.count("off") && l != "off") {
+      const json off = kairos_rtt("off");
+      e["ratio_p50_over_off"] = k["p50"].get<double>() / off["p50"].get<double>();
+      e["ratio_p99_over_off"] = k["p99"].get<double>() / off["p99"].get<double>();
+    }
+    by_security.push_back(e);
   }
-  const double k50 = j["kairos_rtt_us"]["p50"].get<double>(), k99 = j["kairos_rtt_us"]["p99"].get<double>();
-  j["ratio_p50"] = pr.p50 > 0 ? k50 / pr.p50 : 0.0;
-  j["ratio_p99"] = pr.p99 > 0 ? k99 / pr.p99 : 0.0;
+  // The top-level kairos figures are those of the first --security level.
+  const json& first = by_security[0];
+  json j;
+  j["dds"] = o.dds;
+  j["security"] = first["security"];
+  j["samples"] = std::min<std::size_t>(first["samples_kairos"].get<std::size_t>(), pr.n);
+  j["samples_kairos"] = first["samples_kairos"];
+  j["samples_raw"] = pr.n;
+  j["rounds"] = o.rounds;
+  j["warmup_per_run"] = o.warmup;
+  j["kairos_rtt_us"] = first["kairos_rtt_us"];
+  j["raw_rtt_us"] = pct_json(pr);
+  j["ratio_p50"] = first["ratio_p50"];
+  j["ratio_p99"] = first["ratio_p99"];
   j["targets"] = {{"ratio_p50_max", 1.25}, {"ratio_p99_max", 1.5},
                   {"ratio_p50_met", j["ratio_p50"].get<double>() <= 1.25},
                   {"ratio_p99_met", j["ratio_p99"].get<double>() <= 1.5}};
+  j["by_security"] = by_security;
   j["per_round"] = rounds;
   j["ddsperf"] = dp;
   j["method"] = "kairos: kairos-sim + kairos-planner + kairos-agent (main-thread dispatch), lockstep, 1 vehicle; "
                 "rtt = sim's listener receive time of Command k - VehicleState k stamp_ns (CLOCK_MONOTONIC at write). "
-                "raw: kairos-bench-raw-" + o.dds + " ping/pong, same types/QoS/layout. Rounds alternate order.";
+                "raw: kairos-bench-raw-" + o.dds + " ping/pong, same types/QoS/layout, always without DDS Security "
+                "(by_security ratios compare the kairos side at each level with the plain raw side). "
+                "Rounds alternate order; top-level kairos figures are the first --security level's.";
   j["host"] = {{"nproc", std::thread::hardware_concurrency()}};
   {
     std::ofstream f(o.out + "/latency.json");
     f << j.dump(2) << '\n';
   }
-  std::fprintf(stderr, "kairos-bench latency %s: kairos p50 %.1f p99 %.1f us, raw p50 %.1f p99 %.1f us, ratio p50 %.2f p99 %.2f\n",
-               o.dds.c_str(), k50, k99, pr.p50, pr.p99, j["ratio_p50"].get<double>(), j["ratio_p99"].get<double>());
+  for (const json& e : by_security)
+    std::fprintf(stderr, "kairos-bench latency %s, security %s: kairos p50 %.1f p99 %.1f us, raw p50 %.1f p99 %.1f us, ratio p50 %.2f p99 %.2f\n",
+                 o.dds.c_str(), e["security"].get<std::string>().c_str(), e["kairos_rtt_us"]["p50"].get<double>(),
+                 e["kairos_rtt_us"]["p99"].get<double>(), pr.p50, pr.p99, e["ratio_p50"].get<double>(),
+                 e["ratio_p99"].get<double>());
   if (latency_out) plot("latency", o.out);
   std::printf("%s/latency.json\n", o.out.c_str());
   return 0;
@@ -479,16 +583,21 @@ struct ScaleOptions {
   double point_timeout_s = 900.0;
   double rate = 1.0;
   bool raw = false;
+  std::string security = "off";  // levels (parse_security), each N runs at every one
 };
 
-json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out) {
+// One `kairos run` of N agents; secure with the identities of secure_dir unless it is "".
+json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out,
+                 const std::string& secure_dir) {
   timed_out = false;
   kb::make_dirs(dir);
   std::vector<std::string> argv{bin + "/kairos", "run", o.scenario, "--agents", std::to_string(n), "--dds", o.dds,
-                                "--mode", o.mode, "--domain", std::to_string(fresh_domain()), "--no-plot", "--out", dir};
+                                "--mode", o.mode, "--domain", std::to_string(fresh_domain(!secure_dir.empty())),
+                                "--no-plot", "--out", dir};
   if (o.mode == "realtime") argv.insert(argv.end(), {"--rate", std::to_string(o.rate)});
+  if (!secure_dir.empty()) argv.insert(argv.end(), {"--secure", secure_dir});
   const double t0 = kb::mono_s();
-  kb::Child run(argv, dir + "/../" + std::to_string(n) + ".kairos.log");
+  kb::Child run(argv, dir + ".kairos.log");
   std::map<pid_t, long> peak_kb;        // per agent pid: max VmRSS
   std::map<pid_t, double> sum_kb;       // per agent pid: sum of samples
   std::map<pid_t, long> count;
@@ -529,6 +638,7 @@ json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std
   if (g_stop.load()) run.stop();
   const double wall = kb::mono_s() - t0;
   json p{{"agents", n}, {"mode", o.mode}, {"dds", o.dds}, {"exit_code", rc}, {"launcher_wall_s", wall}};
+  p["command"] = argv;
   double avg_peak = 0, max_peak = 0, avg_mean = 0;
   for (const auto& [pid, pk] : peak_kb) {
     avg_peak += static_cast<double>(pk);
@@ -638,54 +748,74 @@ int cmd_scale(const ScaleOptions& o_in) {
     return 3;
   }
   o.scenario = absolute(o.scenario);
+  const std::vector<std::string> levels = parse_security(o.security);
+  const std::map<std::string, std::string> pki =
+      make_pkis(levels, o.out, static_cast<std::size_t>(*std::max_element(ns.begin(), ns.end())));
   json all = json::array();
   int rc = 0;
   auto write = [&] {
     std::ofstream f(o.out + "/scale.json");
     f << all.dump(2) << '\n';
   };
+  bool stop_here = false;
   for (int n : ns) {
-    if (g_stop.load()) break;
-    std::fprintf(stderr, "kairos-bench scale %s %s: N=%d ...\n", o.dds.c_str(), o.mode.c_str(), n);
-    bool timed_out = false;
-    json p = scale_point(o, bin, n, o.out + "/" + std::to_string(n), timed_out);
-    auto num = [&](const char* k) { return p[k].is_number() ? p[k].get<double>() : NAN; };
-    std::fprintf(stderr,
-                 "  N=%d: rtf %.2f, late %.4f, p99 age %.0f, rss/agent %.1f MB (max %.1f, anon %.1f, pss %.1f), discovery %.1f s, success %s%s\n",
-                 n, num("realtime_factor"), num("late_fraction"), num("p99_age_steps"), num("rss_mb_per_agent"),
-                 num("rss_mb_per_agent_max"), num("rss_anon_mb_per_agent"), num("pss_mb_per_agent"), num("discovery_s"), p["success"].get<bool>() ? "yes" : "NO",
-                 timed_out ? " (TIMED OUT)" : "");
-    if (o.raw && !timed_out && !g_stop.load()) {
-      // Interleaved with the kairos point: the bare prototype at the same N and mode.
-      const long steps = p.contains("sim_s") && p["sim_s"].is_number()
-                             ? std::lround(p["sim_s"].get<double>() * 1000.0)
-                             : 12000;
-      const long period_us = o.mode == "realtime" ? std::lround(1000.0 / o.rate) : 0;  // dt 1 ms
-      std::fprintf(stderr, "kairos-bench scale %s: N=%d raw %s baseline (%ld steps)...\n", o.dds.c_str(), n,
-                   o.mode.c_str(), steps);
-      const json r = raw_baseline(o.dds, bin, n, steps, period_us, o.point_timeout_s, o.out + "/" + std::to_string(n) + "/raw");
-      p["raw"] = r;
-      if (period_us > 0 && r.contains("late_fraction") && r["late_fraction"].is_number()) {
-        p["raw_late_fraction"] = r["late_fraction"];
-        std::fprintf(stderr, "  N=%d raw: late %.4f (kairos %.4f)\n", n, r["late_fraction"].get<double>(), num("late_fraction"));
-      } else if (period_us == 0 && r.contains("realtime_factor") && r["realtime_factor"].is_number() && num("realtime_factor") > 0) {
-        p["raw_realtime_factor"] = r["realtime_factor"];
-        p["rtf_ratio_kairos_over_raw"] = num("realtime_factor") / r["realtime_factor"].get<double>();
-        p["raw_matched_s"] = r.value("matched_s", 0.0);
-        std::fprintf(stderr, "  N=%d raw: rtf %.2f (kairos/raw %.2f), matched in %.1f s\n", n,
-                     r["realtime_factor"].get<double>(), p["rtf_ratio_kairos_over_raw"].get<double>(),
-                     r.value("matched_s", 0.0));
-      } else {
-        std::fprintf(stderr, "  N=%d raw baseline failed: %s\n", n, r.dump().c_str());
+    if (g_stop.load() || stop_here) break;
+    double rtf_off = NAN;  // this N's plain real-time factor, when "off" is among the levels
+    for (std::size_t li = 0; li < levels.size() && !g_stop.load() && !stop_here; ++li) {
+      const std::string& level = levels[li];
+      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d, security %s ...\n", o.dds.c_str(), o.mode.c_str(), n, level.c_str());
+      bool timed_out = false;
+      const std::string point_dir = o.out + "/" + std::to_string(n) + (level == "off" ? "" : "-" + level);
+      json p = scale_point(o, bin, n, point_dir, timed_out, pki.at(level));
+      p["security"] = level;
+      p["protection_kind"] = protection_kind(pki.at(level));
+      auto num = [&](const char* k) { return p[k].is_number() ? p[k].get<double>() : NAN; };
+      if (level == "off") rtf_off = num("realtime_factor");
+      std::fprintf(stderr,
+                   "  N=%d: rtf %.2f, late %.4f, p99 age %.0f, rss/agent %.1f MB (max %.1f, anon %.1f, pss %.1f), discovery %.1f s, success %s%s\n",
+                   n, num("realtime_factor"), num("late_fraction"), num("p99_age_steps"), num("rss_mb_per_agent"),
+                   num("rss_mb_per_agent_max"), num("rss_anon_mb_per_agent"), num("pss_mb_per_agent"), num("discovery_s"), p["success"].get<bool>() ? "yes" : "NO",
+                   timed_out ? " (TIMED OUT)" : "");
+      if (o.raw && li == 0 && !timed_out && !g_stop.load()) {
+        // Interleaved with the kairos point: the bare prototype (always plain) at the same N and mode.
+        const long steps = p.contains("sim_s") && p["sim_s"].is_number()
+                               ? std::lround(p["sim_s"].get<double>() * 1000.0)
+                               : 12000;
+        const long period_us = o.mode == "realtime" ? std::lround(1000.0 / o.rate) : 0;  // dt 1 ms
+        std::fprintf(stderr, "kairos-bench scale %s: N=%d raw %s baseline (%ld steps)...\n", o.dds.c_str(), n,
+                     o.mode.c_str(), steps);
+        const json r = raw_baseline(o.dds, bin, n, steps, period_us, o.point_timeout_s, o.out + "/" + std::to_string(n) + "/raw");
+        p["raw"] = r;
+        if (period_us > 0 && r.contains("late_fraction") && r["late_fraction"].is_number()) {
+          p["raw_late_fraction"] = r["late_fraction"];
+          std::fprintf(stderr, "  N=%d raw: late %.4f (kairos %.4f)\n", n, r["late_fraction"].get<double>(), num("late_fraction"));
+        } else if (period_us == 0 && r.contains("realtime_factor") && r["realtime_factor"].is_number() && num("realtime_factor") > 0) {
+          p["raw_realtime_factor"] = r["realtime_factor"];
+          p["rtf_ratio_kairos_over_raw"] = num("realtime_factor") / r["realtime_factor"].get<double>();
+          p["raw_matched_s"] = r.value("matched_s", 0.0);
+          std::fprintf(stderr, "  N=%d raw: rtf %.2f (kairos/raw %.2f), matched in %.1f s\n", n,
+                       r["realtime_factor"].get<double>(), p["rtf_ratio_kairos_over_raw"].get<double>(),
+                       r.value("matched_s", 0.0));
+        } else {
+          std::fprintf(stderr, "  N=%d raw baseline failed: %s\n", n, r.dump().c_str());
+        }
+      }
+      if (!p["success"].get<bool>()) rc = 1;
+      all.push_back(p);
+      write();
+      if (timed_out) {
+        std::fprintf(stderr, "kairos-bench scale: N=%d (security %s) took more than %.0f s: stopping here\n", n,
+                     level.c_str(), o.point_timeout_s);
+        stop_here = true;
       }
     }
-    if (!p["success"].get<bool>()) rc = 1;
-    all.push_back(p);
-    write();
-    if (timed_out) {
-      std::fprintf(stderr, "kairos-bench scale: N=%d took more than %.0f s: stopping here\n", n, o.point_timeout_s);
-      break;
-    }
+    for (json& q : all)  // each protected level of this N against the plain run
+      if (q["agents"] == n && q["security"] != "off" && std::isfinite(rtf_off) && rtf_off > 0 &&
+          q["realtime_factor"].is_number()) {
+        q["rtf_ratio_over_off"] = q["realtime_factor"].get<double>() / rtf_off;
+        std::fprintf(stderr, "  N=%d %s: rtf / plain rtf %.2f\n", n, q["security"].get<std::string>().c_str(),
+                     q["rtf_ratio_over_off"].get<double>());
+      }
   }
   write();
   plot("scale", o.out);
@@ -742,6 +872,12 @@ int main(int argc, char** argv) {
   net->add_option("--playout", no.playout,
                   "playout delay of each point: auto (2 (delay + jitter) + 3 ms, in steps), none, or N steps "
                   "(default auto)");
+  const std::string security_help =
+      "DDS Security of the kairos processes: off, sign, encrypt, or a comma-separated list of them run interleaved "
+      "(default off). Each protected level makes its PKI with `kairos security init --protection L` in OUT/pki-L; "
+      "the bare vendor side always runs plain; one vendor per run (secure mixed vendors do not handshake)";
+  lat->add_option("--security", lo.security, security_help);
+  sc->add_option("--security", so.security, security_help);
   for (CLI::App* sub : {lat, sc}) {
     sub->add_option("--domain-base", g_domains.base, "first DDS domain id of the runs (default 200)")->check(CLI::Range(1, 232));
     sub->add_option("--domain-count", g_domains.count, "DDS domain ids from --domain-base the runs cycle through (default 33)")
@@ -758,6 +894,19 @@ int main(int argc, char** argv) {
                  g_domains.base, g_domains.count);
     return 3;
   }
+  for (const auto& [sub, list] : {std::pair{lat, &lo.security}, std::pair{sc, &so.security}}) {
+    if (!sub->parsed()) continue;
+    try {
+      if (any_secure(parse_security(*list)) && g_domains.base > kairos::security::kMaxSecureDomainId) {
+        std::fprintf(stderr, "kairos-bench: --security %s needs domain ids <= %d (DDS Security); give a lower --domain-base\n",
+                     list->c_str(), kairos::security::kMaxSecureDomainId);
+        return 3;
+      }
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "kairos-bench: %s\n", e.what());
+      return 3;
+    }
+  }
   struct sigaction sa{};
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, nullptr);
@@ -767,6 +916,9 @@ int main(int argc, char** argv) {
     if (lat->parsed()) return cmd_latency(lo);
     if (net->parsed()) return kb::cmd_network(no, g_stop);
     return cmd_scale(so);
+  } catch (const kairos::security::ConfigError& e) {
+    std::fprintf(stderr, "kairos-bench: %s\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos-bench: error: %s\n", e.what());
     return 2;

@@ -51,6 +51,19 @@ if(TARGET kairos_cyclone_types)
   set_tests_properties(bench.scale_realtime_raw.cyclone PROPERTIES LABELS bench TIMEOUT 300)
 endif()
 
+# kairos-bench scale --security (issue 13): one short N = 1 point plain and
+# one with SIGN on Cyclone; checks that the SIGN point ran `kairos run
+# --secure` with a PKI declaring SIGN and has a finite real-time factor and
+# its ratio to the plain point (no timing assertion).
+if(TARGET kairos_cyclone_types)
+  kairos_reserve_domains(_d 2)
+  add_test(NAME bench.scale_security.cyclone
+    COMMAND ${_py} ${_check} $<TARGET_FILE:kairos-bench> ${_out}/scale-security-cyclone scale
+            --dds cyclone --agents 1 --mode lockstep --security off,sign --point-timeout-s 120
+            --domain-base ${_d} --domain-count 2 --scenario ${PROJECT_SOURCE_DIR}/tests/distributed/catch-short.yaml)
+  set_tests_properties(bench.scale_security.cyclone PROPERTIES LABELS "bench;security" TIMEOUT 300)
+endif()
+
 # The latency-tolerance study, two short points (catch-short.yaml: t_b = 2 s,
 # 3 s in all) on Cyclone: needs root for the network namespaces (skips
 # otherwise). Serial: a real-time run shares the CPU with nothing else.

@@ -27,6 +27,38 @@ def is_num(x):
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
+KIND = {"off": "NONE", "sign": "SIGN", "encrypt": "ENCRYPT"}
+
+
+def security_levels(extra):
+    """The levels of a --security LIST argument (["off"] without one)."""
+    if "--security" not in extra:
+        return ["off"]
+    return extra[extra.index("--security") + 1].split(",")
+
+
+def check_secure_point(p, out):
+    """A scale point at a protected level ran `kairos run --secure DIR` with a
+    DIR whose governance declares that level's RTPS protection."""
+    level = p.get("security")
+    if level not in KIND:
+        fail("point N=%r has security %r" % (p.get("agents"), level))
+    if p.get("protection_kind") != KIND[level]:
+        fail("N=%r %s: protection_kind %r" % (p["agents"], level, p.get("protection_kind")))
+    cmd = p.get("command", [])
+    if level == "off":
+        if "--secure" in cmd:
+            fail("N=%r off ran with --secure: %r" % (p["agents"], cmd))
+        return
+    if "--secure" not in cmd:
+        fail("N=%r %s: kairos run had no --secure: %r" % (p["agents"], level, cmd))
+    gov = os.path.join(cmd[cmd.index("--secure") + 1], "governance.xml")
+    with open(gov) as f:
+        text = f.read()
+    if "<rtps_protection_kind>%s</rtps_protection_kind>" % KIND[level] not in text:
+        fail("%s does not declare rtps_protection_kind %s" % (gov, KIND[level]))
+
+
 def main():
     if len(sys.argv) < 4:
         sys.exit(__doc__)
@@ -51,6 +83,14 @@ def main():
             fail("ratios not numbers")
         if not isinstance(j["ddsperf"], dict):
             fail("ddsperf is not an object")
+        levels = security_levels(extra)
+        if [e.get("security") for e in j.get("by_security", [])] != levels or j.get("security") != levels[0]:
+            fail("latency.json security %r, by_security %r, asked %r"
+                 % (j.get("security"), [e.get("security") for e in j.get("by_security", [])], levels))
+        for e in j["by_security"]:
+            if e.get("protection_kind") != KIND[e["security"]] or not is_num(e.get("ratio_p50")) \
+                    or not is_num(e["kairos_rtt_us"].get("p50")):
+                fail("by_security entry %r" % e)
         with open(os.path.join(out, "latency_samples.csv")) as f:
             header = f.readline().strip()
             rows = sum(1 for _ in f)
@@ -84,14 +124,24 @@ def main():
                      % (p.get("agents"), p["success"], p.get("max_arrival_error_m"), out))
             if p["mode"] == "realtime" and not is_num(p["late_fraction"]):
                 fail("late_fraction %r" % p["late_fraction"])
+            check_secure_point(p, out)
             if "--raw" in extra:  # the bare prototype ran in the same mode
                 k = "raw_late_fraction" if p["mode"] == "realtime" else "raw_realtime_factor"
                 if not is_num(p.get(k)) or p[k] < 0:
                     fail("--raw: %s %r (raw: %r)" % (k, p.get(k), p.get("raw")))
+        levels = security_levels(extra)
+        for n in sorted({p["agents"] for p in j}):
+            ran = [p["security"] for p in j if p["agents"] == n]
+            if ran != levels:
+                fail("N=%d ran security levels %r, asked %r" % (n, ran, levels))
+            if "off" in levels:
+                for p in j:
+                    if p["agents"] == n and p["security"] != "off" and not is_num(p.get("rtf_ratio_over_off")):
+                        fail("N=%d %s: rtf_ratio_over_off %r" % (n, p["security"], p.get("rtf_ratio_over_off")))
         if not os.path.getsize(os.path.join(out, "scale.png")):
             fail("scale.png empty")
-        print("ok: " + ", ".join("N=%d rtf %.2f rss %.1f MB" % (p["agents"], p["realtime_factor"], p["rss_mb_per_agent"])
-                                 for p in j))
+        print("ok: " + ", ".join("N=%d %s rtf %.2f rss %.1f MB" % (p["agents"], p["security"], p["realtime_factor"],
+                                                                  p["rss_mb_per_agent"]) for p in j))
     elif kind == "network":
         if r.returncode == 4:
             print("SKIP: kairos-bench network needs root and network namespaces")
