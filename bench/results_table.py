@@ -48,6 +48,16 @@ def security_table(lat, scale):
     keys = sorted({k[:2] for k in rtf} | set(lat_by), key=lambda k: (k[0], LEVELS.index(k[1])))
     if all(level == "off" for _, level in keys):
         return
+    def rtf_cell(p, ratio=False):
+        """The real-time factor (or its ratio to the plain run), marked when the run lost vehicles or never started."""
+        if not p:
+            return "n/a"
+        if p.get("realtime_factor") is None:
+            return "timed out" if p.get("timed_out") else "start failed"
+        if ratio:
+            return "-" if p.get("security", "off") == "off" else fmt(p.get("rtf_ratio_over_off"))
+        return fmt(p["realtime_factor"]) + (" (%d lost)" % p["lost_vehicles"] if p.get("lost_vehicles") else "")
+
     print("| dds | security | latency p50 / p99 [us] | ratio to bare (plain) p50 / p99 | ratio to off p50 / p99 "
           "| lockstep rtf N = 1 / 16 | ratio to off N = 1 / 16 |")
     print("|---|---|---|---|---|---|---|")
@@ -59,9 +69,7 @@ def security_table(lat, scale):
             dds, level, fmt(k.get("p50"), "%.1f"), fmt(k.get("p99"), "%.1f"),
             fmt(e and e["ratio_p50"]), fmt(e and e["ratio_p99"]),
             fmt(e and e.get("ratio_p50_over_off")) if level != "off" else "-", fmt(e and e.get("ratio_p99_over_off")) if level != "off" else "-",
-            fmt(p1.get("realtime_factor")), fmt(p16.get("realtime_factor")),
-            fmt(p1.get("rtf_ratio_over_off")) if level != "off" else "-",
-            fmt(p16.get("rtf_ratio_over_off")) if level != "off" else "-"))
+            rtf_cell(p1), rtf_cell(p16), rtf_cell(p1, True), rtf_cell(p16, True)))
     print()
 
 
