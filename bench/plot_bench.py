@@ -55,31 +55,34 @@ def scale(d):
         return
     mode = pts[0].get("mode", "?")
     dds = pts[0].get("dds", "?")
-    n = [p["agents"] for p in pts]
     fig, axs = plt.subplots(2, 2, figsize=(10, 7))
+    levels = list(dict.fromkeys(p.get("security", "off") for p in pts))  # kairos-bench scale --security
+    for level in levels:
+        sub = [p for p in pts if p.get("security", "off") == level]
+        n = [p["agents"] for p in sub]
+        tag = "" if levels == ["off"] else " (security %s)" % level
+        ax = axs[0][0]
+        if mode == "lockstep":
+            ax.plot(n, [p["realtime_factor"] for p in sub], "o-", label="real-time factor" + tag)
+        else:
+            ax.plot(n, [100.0 * (p.get("late_fraction") or 0) for p in sub], "o-", label="late commands [%]" + tag)
+            ax.plot(n, [p.get("p99_age_steps") or 0 for p in sub], "s-", label="p99 command age [steps]" + tag)
+        axs[0][1].plot(n, [p.get("rss_mb_per_agent") or 0 for p in sub], "o-", label="mean of peaks" + tag)
+        axs[0][1].plot(n, [p.get("rss_mb_per_agent_max") or 0 for p in sub], "s--", label="max" + tag)
+        axs[1][0].plot(n, [p.get("discovery_s") or 0 for p in sub], "o-", label=tag.strip() or None)
+        axs[1][1].plot(n, [1e3 * (p.get("max_arrival_error_m") or 0) for p in sub], "o-", label=tag.strip() or None)
     ax = axs[0][0]
     if mode == "lockstep":
-        ax.plot(n, [p["realtime_factor"] for p in pts], "o-")
         ax.set_ylabel("real-time factor (sim s / wall s)")
         ax.axhline(1.0, color="gray", ls=":")
         ax.set_yscale("log")
-    else:
-        ax.plot(n, [100.0 * (p.get("late_fraction") or 0) for p in pts], "o-", label="late commands [%]")
-        ax.plot(n, [p.get("p99_age_steps") or 0 for p in pts], "s-", label="p99 command age [steps]")
-        ax.legend(fontsize=8)
-    ax = axs[0][1]
-    ax.plot(n, [p.get("rss_mb_per_agent") or 0 for p in pts], "o-", label="mean of peaks")
-    ax.plot(n, [p.get("rss_mb_per_agent_max") or 0 for p in pts], "s--", label="max")
-    ax.set_ylabel("agent VmRSS [MB]")
     ax.legend(fontsize=8)
-    ax = axs[1][0]
-    ax.plot(n, [p.get("discovery_s") or 0 for p in pts], "o-")
-    ax.set_ylabel("time to all matched & ready [s]")
-    ax = axs[1][1]
-    ax.plot(n, [1e3 * (p.get("max_arrival_error_m") or 0) for p in pts], "o-")
-    ax.axhline(5.0, color="red", ls=":", label="5 mm")
-    ax.set_ylabel("max e(t_b) [mm]")
-    ax.legend(fontsize=8)
+    axs[0][1].set_ylabel("agent VmRSS [MB]")
+    axs[0][1].legend(fontsize=8)
+    axs[1][0].set_ylabel("time to all matched & ready [s]")
+    axs[1][1].axhline(5.0, color="red", ls=":", label="5 mm")
+    axs[1][1].set_ylabel("max e(t_b) [mm]")
+    axs[1][1].legend(fontsize=8)
     for row in axs:
         for a in row:
             a.set_xscale("log", base=2)
