@@ -127,7 +127,7 @@ std::map<std::string, std::string> make_pkis(const std::vector<std::string>& lev
     kairos::security::InitOptions io;
     io.dir = absolute(out) + "/pki-" + l;
     io.agents = agents;
-    io.days = 2;
+    io.days = 2;  // made afresh for every benchmark run
     io.protection = l == "sign" ? kairos::security::Protection::Sign : kairos::security::Protection::Encrypt;
     kairos::security::init(io);
     dirs[l] = io.dir;
@@ -425,8 +425,8 @@ int cmd_latency(const LatencyOptions& o_in) {
   std::vector<std::string> sides = levels;
   sides.push_back("raw");
   auto source = [](const std::string& side) -> std::string {
-    if (side == "raw" || side == "off") return side == "raw" ? "raw" : "kairos";
-    return "kairos-" + side;
+    if (side == "raw") return "raw";
+    return side == "off" ? "kairos" : "kairos-" + side;
   };
   std::map<std::string, std::vector<std::int64_t>> all;   // per side
   std::map<std::string, json> hist_fallback;              // per level: arrays of metrics.json percentiles
