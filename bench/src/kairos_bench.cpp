@@ -10,9 +10,10 @@
 //     ddsperf ping/pong as an outside reference. Writes DIR/latency.json,
 //     DIR/latency_samples.csv, DIR/latency_cdf.png.
 //
-//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--out DIR]
+//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--record] [--out DIR]
 //     For each N: `kairos run scenarios/catch.yaml --agents N --dds V --mode M
-//     --no-plot --out DIR/N`, sampling VmRSS of the kairos-agent processes.
+//     --no-plot --out DIR/N`, sampling VmRSS of the kairos-agent processes;
+//     --record: then the same with --record (DIR/N-record): RTF ratio, MB per vehicle-second.
 //     Writes DIR/scale.json and DIR/scale.png.
 //
 //   kairos-bench network [--dds cyclone,fastdds] [--delays-ms 0,1,2,5,10,20,50] [--loss-pct 0,1,5] [--out DIR]
@@ -24,6 +25,7 @@
 // 2 a benchmark could not run, 3 usage, 4 network: skipped (no root or no
 // network namespaces; one line says which), 130 interrupted.
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -479,16 +481,19 @@ struct ScaleOptions {
   double point_timeout_s = 900.0;
   double rate = 1.0;
   bool raw = false;
+  bool record = false;  ///< also each N with --record: real-time factor with/without, file size
 };
 
-json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out) {
+json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out,
+                 bool record = false) {
   timed_out = false;
   kb::make_dirs(dir);
   std::vector<std::string> argv{bin + "/kairos", "run", o.scenario, "--agents", std::to_string(n), "--dds", o.dds,
                                 "--mode", o.mode, "--domain", std::to_string(fresh_domain()), "--no-plot", "--out", dir};
   if (o.mode == "realtime") argv.insert(argv.end(), {"--rate", std::to_string(o.rate)});
+  if (record) argv.push_back("--record");
   const double t0 = kb::mono_s();
-  kb::Child run(argv, dir + "/../" + std::to_string(n) + ".kairos.log");
+  kb::Child run(argv, dir + "/../" + std::to_string(n) + (record ? ".record" : "") + ".kairos.log");
   std::map<pid_t, long> peak_kb;        // per agent pid: max VmRSS
   std::map<pid_t, double> sum_kb;       // per agent pid: sum of samples
   std::map<pid_t, long> count;
@@ -655,6 +660,23 @@ int cmd_scale(const ScaleOptions& o_in) {
                  n, num("realtime_factor"), num("late_fraction"), num("p99_age_steps"), num("rss_mb_per_agent"),
                  num("rss_mb_per_agent_max"), num("rss_anon_mb_per_agent"), num("pss_mb_per_agent"), num("discovery_s"), p["success"].get<bool>() ? "yes" : "NO",
                  timed_out ? " (TIMED OUT)" : "");
+    if (o.record && !timed_out && !g_stop.load()) {
+      // Interleaved with the point above: the same N with --record (kairos-record beside the run).
+      bool rec_timed_out = false;
+      const std::string rdir = o.out + "/" + std::to_string(n) + "-record";
+      json r = scale_point(o, bin, n, rdir, rec_timed_out, true);
+      struct stat st{};
+      const double mb = ::stat((rdir + "/run.mcap").c_str(), &st) == 0 ? static_cast<double>(st.st_size) / 1e6 : NAN;
+      const double vs = num("sim_s") * n;
+      r["mcap_mb"] = std::isfinite(mb) ? json(mb) : json(nullptr);
+      r["mb_per_vehicle_s"] = std::isfinite(mb) && vs > 0 ? json(mb / vs) : json(nullptr);
+      const double rtf = r["realtime_factor"].is_number() ? r["realtime_factor"].get<double>() : NAN;
+      p["record"] = r;
+      p["record_rtf_ratio"] = rtf > 0 && num("realtime_factor") > 0 ? json(rtf / num("realtime_factor")) : json(nullptr);
+      std::fprintf(stderr, "  N=%d --record: rtf %.2f (%.2f of without), run.mcap %.1f MB, %.3f MB per vehicle-second%s\n", n,
+                   rtf, rtf / num("realtime_factor"), mb, mb / vs, rec_timed_out ? " (TIMED OUT)" : "");
+      if (!r["success"].get<bool>()) rc = 1;
+    }
     if (o.raw && !timed_out && !g_stop.load()) {
       // Interleaved with the kairos point: the bare prototype at the same N and mode.
       const long steps = p.contains("sim_s") && p["sim_s"].is_number()
@@ -719,6 +741,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   sc->add_option("--out", so.out, "output directory (default bench-out/scale-<dds>-<mode>)");
   sc->add_option("--scenario", so.scenario, "scenario (default scenarios/catch.yaml)");
+  sc->add_flag("--record", so.record, "after each N also run it with --record: real-time factor with and without, MB per vehicle-second");
   sc->add_flag("--raw", so.raw, "after each N also run the bare prototype in the same mode (vendor API, N pong processes)");
   sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 900: Fast DDS needs ~330 s for N = 64 on 2 cores)")
       ->check(CLI::PositiveNumber);

@@ -41,7 +41,8 @@ QosSpec qos_spec(QosProfile q) {
   switch (q) {
     case QosProfile::State:
     case QosProfile::Command:
-      break;  // reliable, keep-last 1, volatile
+      s.writer_depth = kRepairDepth;  // reliable, keep-last 1 (writers kRepairDepth), volatile
+      break;
     case QosProfile::Plan:
       s.transient_local = true;
       break;

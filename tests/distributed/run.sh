@@ -17,6 +17,8 @@
 #   netpoint VENDORS D L SEED [SCENARIO [JITTER_MS [RUN_ARGS...]]]
 #                               realtime catch, the sim's link at D ms one-way (+- JITTER_MS) / L % loss;
 #                               RUN_ARGS go to every `kairos run` (e.g. --playout-steps N) (kairos-bench network)
+#   record VENDOR               catch-short.yaml, sim | planner | agents 0-1 (with --record) in three
+#                               namespaces: the agents' host records every state, command and plan
 #   check-clean                 no kairos namespaces, relays or processes left (fixture cleanup)
 # VENDORS: cyclone | fastdds | mixed (sim cyclone, planner fastdds, agent 0 fastdds, agent 1 cyclone)
 #
@@ -508,6 +510,50 @@ case_netpoint() {
 }
 
 # ---------------------------------------------------------------------------
+# A multi-host run recorded on the agents' host: sim and planner in namespaces
+# of their own, both agents in a third whose launcher runs with --record, so
+# kairos-record sees the sim's states and the planner's plan only across the
+# bridge. run.mcap there must hold as many states per vehicle as the sim says
+# it published, commands and every plan (tests/record/counts.mjs), and decode
+# to the sim's trajectory.csv (tests/record/validate.mjs).
+#   record VENDOR DOMAIN
+case_record() {
+  local v=$1 domain=${2:-71}
+  need_bin kairos kairos-sim kairos-planner kairos-agent kairos-record
+  local node
+  node=$(command -v node) || kn_skip "node not installed (scripts/setup-deps.sh)"
+  vendors "$v" 2
+  kn_hub_up
+  kn_host_add sim 1
+  kn_host_add planner 2
+  kn_host_add agents 3
+  local scenario="$HERE/catch-short.yaml" rc_s=0 rc_p=0 rc_a=0 fail=0
+  # The agents' launcher first: its recorder's readers exist before the sim writes.
+  kn_spawn rec-agents "$(kn_ns agents)" 200 "$KN_BIN/kairos" run "$scenario" --only agents=0-1 --record --domain "$domain" \
+    --dds "$v" --no-plot --out "$KN_WORK/rec/agents"
+  kn_spawn rec-sim "$(kn_ns sim)" 200 "$KN_BIN/kairos" run "$scenario" --only sim --domain "$domain" \
+    --dds "$v" --no-plot --out "$KN_WORK/rec/sim"
+  kn_spawn rec-planner "$(kn_ns planner)" 200 "$KN_BIN/kairos" run "$scenario" --only planner --domain "$domain" \
+    --dds "$v" --no-plot --out "$KN_WORK/rec/planner"
+  kn_wait rec-sim || rc_s=$?
+  kn_wait rec-planner || rc_p=$?
+  kn_wait rec-agents || rc_a=$?
+  echo "recorded multi-host run, $v: sim exit $rc_s, planner exit $rc_p, agents (recording) exit $rc_a"
+  if [ $rc_s != 0 ] || [ $rc_p != 0 ] || [ $rc_a != 0 ]; then
+    fail=1
+    local lg
+    for lg in "$KN_LOGDIR"/rec-*.log "$KN_WORK"/rec/*/logs/*.log; do
+      [ -f "$lg" ] && { echo "--- $lg"; tail -5 "$lg"; }
+    done
+  fi
+  local mcap="$KN_WORK/rec/agents/run.mcap"
+  "$node" "$KN_SRC/tests/record/counts.mjs" "$KN_WORK/rec/sim" --mcap "$mcap" --vehicles 2 || fail=1
+  "$node" "$KN_SRC/tests/record/validate.mjs" "$mcap" --csv "$KN_WORK/rec/sim/trajectory.csv" || fail=1
+  [ $fail = 0 ] || exit 1
+  echo "PASS"
+}
+
+# ---------------------------------------------------------------------------
 case_check_clean() {
   local fail=0 ns p
   # Give the previous test's trap a moment (ctest starts us right after it).
@@ -550,7 +596,7 @@ case $CASE in
   setup)
     [ "$(id -u)" = 0 ] || kn_skip "needs root (network namespaces)"
     case_setup ;;
-  ping | probe | catch | lockstep-impaired | lockstep-plain | n8 | subnets | subnets-run | netpoint)
+  ping | probe | catch | lockstep-impaired | lockstep-plain | n8 | subnets | subnets-run | netpoint | record)
     kn_require
     kn_install_traps
     kn_stale_cleanup

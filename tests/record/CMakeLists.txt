@@ -76,3 +76,27 @@ add_test(NAME record_interrupted_run
 set_tests_properties(record_interrupted_run PROPERTIES LABELS record FIXTURES_SETUP record_interrupted TIMEOUT 60)
 add_test(NAME record_interrupted_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_irun}/run.mcap --min-states 100)
 set_tests_properties(record_interrupted_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_interrupted TIMEOUT 60)
+
+# The recorder keeps up with N = 16 at 1 kHz real time: for every vehicle,
+# run.mcap holds exactly as many states as the sim says it published
+# (metrics.json states_published), plus commands and the plan (counts.mjs).
+# catch-short.yaml (3 s). The flight's own criteria may fail on a loaded host
+# (agents declared lost, the sim then stops publishing to them), so exit 1 is
+# accepted: the property is recorded == published, not lateness; exit 2 (the
+# recorder failed, middleware) is not.
+kairos_reserve_domains(_rt16_domain 1)
+set(_rt16 ${CMAKE_CURRENT_BINARY_DIR}/realtime16_run)
+add_test(NAME record_realtime16_run
+  COMMAND sh -c "rm -rf ${_rt16}; $<TARGET_FILE:kairos> run ${PROJECT_SOURCE_DIR}/tests/distributed/catch-short.yaml --agents 16 --mode realtime --record --no-plot --domain ${_rt16_domain} --out ${_rt16}; rc=$?; echo \"kairos exited $rc\"; test $rc -le 1")
+set_tests_properties(record_realtime16_run PROPERTIES LABELS record FIXTURES_SETUP record_rt16 TIMEOUT 120)
+add_test(NAME record_realtime16_counts COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/counts.mjs ${_rt16} --vehicles 16)
+set_tests_properties(record_realtime16_counts PROPERTIES LABELS record FIXTURES_REQUIRED record_rt16 TIMEOUT 60)
+
+# A multi-host run across network namespaces recorded on the agents' host
+# (tests/distributed/run.sh case record; skipped without root / ip netns).
+kairos_reserve_domains(_multihost_domain 1)
+add_test(NAME record_multihost
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/distributed/run.sh --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+          --src ${PROJECT_SOURCE_DIR} record cyclone ${_multihost_domain})
+set_tests_properties(record_multihost PROPERTIES LABELS "record;distributed" SKIP_RETURN_CODE 77 TIMEOUT 180
+  RESOURCE_LOCK kairos_netns FIXTURES_REQUIRED kairos_netns ENVIRONMENT "KN_WORK=${CMAKE_CURRENT_BINARY_DIR}/netns")

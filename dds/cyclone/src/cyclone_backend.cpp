@@ -8,8 +8,14 @@
 //  - shortens the SPDP interval to 1 s so a participant that starts later (in
 //    particular a Fast DDS one that Cyclone only learns about via unicast) is
 //    discovered within about a second,
-//  - leaves the interface choice to Cyclone (default interface, multicast allowed),
-//    so the same defaults work across machines and network namespaces,
+//  - leaves the interface choice to Cyclone (default interface), so the same
+//    defaults work across machines and network namespaces,
+//  - uses multicast for participant discovery (SPDP) only, and unicast for
+//    everything else: with a second reader on a vehicle topic (kairos-record,
+//    a monitor) Cyclone otherwise sends that topic's samples to the multicast
+//    group, which every participant of the host has joined, so each agent
+//    receives and drops every vehicle's states and commands (O(N^2) work;
+//    bench/FINDINGS.md "Recording overhead"),
 //  - never enables iceoryx shared memory (it blocks/aborts without iox-roudi).
 // With CYCLONEDDS_URI set, Cyclone reads the user's configuration unchanged.
 #include <dds/dds.h>
@@ -112,8 +118,9 @@ union AnySample {
 // ---- QoS ------------------------------------------------------------------
 struct Qos {
   dds_qos_t* q;
-  explicit Qos(QosProfile p) : q(dds_create_qos()) {
-    const QosSpec s = qos_spec(p);
+  Qos(QosProfile p, bool writer) : q(dds_create_qos()) {
+    QosSpec s = qos_spec(p);
+    if (writer && !s.keep_all && s.writer_depth > s.depth) s.depth = s.writer_depth;
     dds_qset_reliability(q, s.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                          static_cast<dds_duration_t>(s.max_blocking_ns));
     dds_qset_durability(q, s.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
@@ -150,12 +157,20 @@ std::string default_config(int domain_id) {
   const int max_index = by_port < 119 ? by_port : 119;
   return "<CycloneDDS><Domain Id=\"any\">"
          "<General><Interfaces><NetworkInterface autodetermine=\"true\"/></Interfaces>"
-         "<AllowMulticast>default</AllowMulticast></General>"
+         "<AllowMulticast>spdp</AllowMulticast></General>"
          "<Discovery><MaxAutoParticipantIndex>" + std::to_string(max_index) +
          "</MaxAutoParticipantIndex><SPDPInterval>1s</SPDPInterval></Discovery>"
          // One receive thread per process instead of two or three: 64 agents
          // matched in 8.4-8.7 s instead of 10.4-10.6 s (bench/FINDINGS.md).
-         "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>"
+         "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads>"
+         // A fixed 500 kB high-water mark of unacknowledged data per writer
+         // instead of the adaptive one that starts at 30 kB: the state and
+         // command writers keep dds::kRepairDepth samples for a reader behind
+         // (a recorder), and at 30 kB their writes blocked for up to the
+         // 100 ms max_blocking_time whenever that reader lagged (N = 16 real
+         // time: every agent lost at step 0; bench/FINDINGS.md).
+         "<Watermarks><WhcHigh>500kB</WhcHigh><WhcHighInit>500kB</WhcHighInit><WhcAdaptive>false</WhcAdaptive></Watermarks>"
+         "</Internal>"
          "</Domain></CycloneDDS>";
 }
 
@@ -194,7 +209,7 @@ class CycloneWriter final : public backend::WriterImpl {
   CycloneWriter(dds_entity_t pp, TopicType t, const std::string& topic, QosProfile p) : ops_(ops(t)) {
     topic_.h = dds_create_topic(pp, ops_.desc, topic.c_str(), nullptr, nullptr);
     if (topic_.h < 0) fail("dds_create_topic '" + topic + "' (" + type_name(t) + ")", topic_.h);
-    Qos q(p);
+    Qos q(p, true);
     wr_.h = dds_create_writer(pp, topic_.h, q.q, nullptr);
     if (wr_.h < 0) fail("dds_create_writer on topic '" + topic + "'", wr_.h);
     topic_name_ = topic;
@@ -266,7 +281,7 @@ class CycloneReader final : public backend::ReaderImpl {
       : ops_(ops(t)), cbs_(std::make_unique<Callbacks>()) {
     topic_.h = dds_create_topic(pp, ops_.desc, topic.c_str(), nullptr, nullptr);
     if (topic_.h < 0) fail("dds_create_topic '" + topic + "' (" + type_name(t) + ")", topic_.h);
-    Qos q(p);
+    Qos q(p, false);
     dds_listener_t* l = dds_create_listener(cbs_.get());
     dds_lset_data_available(l, data_available_cb);
     dds_lset_liveliness_changed(l, liveliness_cb);

@@ -266,7 +266,9 @@ void apply_common(const QosSpec& spec, Q& q) {
 }  // namespace
 
 void apply(const QosSpec& spec, fd::DataWriterQos& q) {
-  apply_common(spec, q);
+  QosSpec w = spec;
+  if (!w.keep_all && w.writer_depth > w.depth) w.depth = w.writer_depth;
+  apply_common(w, q);
   if (spec.liveliness_lease_ns > 0) {
     // Assert twice per lease (the WLP message also serves Cyclone readers): a
     // killed writer is seen not alive <= lease + lease/2 after its last assertion.

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -64,26 +65,46 @@ struct Pending {
 
 // Samples taken by the middleware threads, waiting for the writing thread,
 // which collects them every kBatchPeriod rather than being woken per sample
-// (the run's own processes share the cores).
+// (the run's own processes share the cores). The middleware threads never
+// wait for the MCAP writer, except when the queue holds kMaxQueued samples
+// (the writer has fallen seconds behind): then a push waits, at most
+// kFullWait, for the writer to empty it; the DDS readers meanwhile hold what
+// arrives and the reliable writers repair what their sockets dropped. That
+// bounds the memory (kMaxQueued * sizeof(Pending), ~100 MB) unless the writer
+// stalls longer than kFullWait; such pushes are counted and reported.
 // The receive time is read under the lock, so the queue is in log-time order.
 constexpr std::chrono::milliseconds kBatchPeriod{20};
+constexpr std::size_t kMaxQueued = 1u << 15;
+constexpr std::chrono::seconds kFullWait{2};
 class Inbox {
  public:
   template <class T>
   void push(const std::string* topic, const T& m) {
-    std::lock_guard<std::mutex> lk(mu_);
+    std::unique_lock<std::mutex> lk(mu_);
+    if (q_.size() >= kMaxQueued && !room_.wait_for(lk, kFullWait, [this] { return q_.size() < kMaxQueued; }))
+      ++over_;
     q_.push_back(Pending{m, topic, realtime_ns()});
   }
   // Moves every queued sample into `out` (cleared first).
   void take(std::vector<Pending>& out) {
     out.clear();
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      out.swap(q_);
+    }
+    room_.notify_all();
+  }
+  // Samples queued beyond kMaxQueued (the writer stalled for kFullWait).
+  std::uint64_t over() {
     std::lock_guard<std::mutex> lk(mu_);
-    out.swap(q_);
+    return over_;
   }
 
  private:
   std::mutex mu_;
+  std::condition_variable room_;
   std::vector<Pending> q_;
+  std::uint64_t over_ = 0;
 };
 
 struct SubBase {
@@ -256,6 +277,9 @@ int run(const RecorderOptions& o, const std::atomic<bool>& stop) {
   std::fprintf(stderr, "kairos-record: %llu messages in %u chunks, %.1f kB, in %s\n",
                static_cast<unsigned long long>(w.message_count()), w.chunk_count(),
                static_cast<double>(w.bytes_written()) / 1e3, o.out.c_str());
+  if (const std::uint64_t over = inbox.over(); over > 0)
+    std::fprintf(stderr, "kairos-record: the file writer fell behind: %llu samples queued beyond %zu\n",
+                 static_cast<unsigned long long>(over), kMaxQueued);
   return code;
 }
 

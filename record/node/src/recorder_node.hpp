@@ -13,7 +13,9 @@
 // QoS: the topic's own profile, except that state and command are read
 // keep-all (reliable, volatile, as their writers): a reader that holds only
 // the newest sample would lose one whenever two arrive before the recorder
-// takes them.
+// takes them. Their writers keep dds::kRepairDepth samples, so what the
+// recorder's socket drops while it is starved of CPU is repaired, and the
+// sim waits (bounded) for every state to be acknowledged before it exits.
 //
 // Timestamps: log time = CLOCK_REALTIME at reception [ns since the epoch];
 // publish time = the sample's own sim time where it has one (VehicleState

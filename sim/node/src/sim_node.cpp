@@ -312,6 +312,7 @@ int SimNode::run() {
     // The sim rejects before the World (which would hold the last valid command): only valid commands reach it.
     v.rejected_commands = transport_.slot(i).rejected;
     v.foreign_commands = transport_.slot(i).foreign;
+    v.states_published = transport_.states_published(i);
     v.late_commands = loss_[i].late;
     v.missing_commands = loss_[i].missing;
     v.lost = loss_[i].lost;
@@ -337,6 +338,8 @@ int SimNode::run() {
     transport_.publish_swarm(m.steps ? m.steps - 1 : 0, truth_, detector_.live_flags());
     std::this_thread::sleep_for(5ms);
   }
+  if (!transport_.drain_states(2000ms))
+    std::fprintf(stderr, "kairos-sim: some state samples still unacknowledged after 2 s (a reader, e.g. a recorder, missed them)\n");
 
   std::printf("kairos-sim: %s, %zu vehicle(s), %s over %s: %s\n", s.name.c_str(), n_, info.mode.c_str(), info.dds.c_str(),
               info.success ? "success" : ("FAILED: " + info.failure).c_str());

@@ -1,5 +1,6 @@
 #include "transport.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -36,6 +37,7 @@ const char* phase_name(std::uint8_t p) {
 Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
                      std::uint64_t playout_steps, const dds::Security& security)
     : n_(vehicles), domain_(domain), dt_s_(dt_s), envelope_(envelope), slots_(vehicles), agents_(vehicles), awaiting_(vehicles, 0) {
+  states_published_.assign(n_, 0);
   if (playout_steps > 0)
     for (auto& sl : slots_) sl.playout.resize(playout_steps + kPlayoutSlack);
   dds::ParticipantOptions po;
@@ -140,7 +142,20 @@ void Transport::publish_swarm(std::uint64_t k, const std::vector<core::VehicleSt
 void Transport::publish_states(std::uint64_t k, const std::vector<core::VehicleState>& measured, const std::vector<char>& to) {
   const double t = static_cast<double>(k) * dt_s_;
   for (std::size_t i = 0; i < n_; ++i)
-    if (to[i]) state_w_[i].write(wire::to_msg(static_cast<std::uint32_t>(i), k, t, measured[i], dds::monotonic_ns()));
+    if (to[i]) {
+      state_w_[i].write(wire::to_msg(static_cast<std::uint32_t>(i), k, t, measured[i], dds::monotonic_ns()));
+      ++states_published_[i];
+    }
+}
+
+bool Transport::drain_states(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool all = true;
+  for (auto& w : state_w_) {
+    const auto left = deadline - std::chrono::steady_clock::now();
+    all = w.wait_for_acks(std::max<std::chrono::nanoseconds>(left, std::chrono::nanoseconds(0))) && all;
+  }
+  return all;
 }
 
 int Transport::start(const std::vector<core::VehicleState>& truth, double timeout_s, const std::atomic<bool>& stop,

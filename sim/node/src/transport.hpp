@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <limits>
@@ -42,6 +43,12 @@ class Transport {
   /// State k (measured) to every vehicle i with to[i] set; stamped with the
   /// write time (the round trip is measured against it).
   void publish_states(std::uint64_t k, const std::vector<core::VehicleState>& measured, const std::vector<char>& to);
+  /// Waits (at most `timeout` in all) until every state written is acknowledged
+  /// by every matched reader, so that a reader behind (a recorder) gets its
+  /// repairs before the sim exits. False when the time ran out.
+  bool drain_states(std::chrono::milliseconds timeout);
+  /// How many states publish_states wrote to vehicle i (the sim's thread only).
+  std::uint64_t states_published(std::size_t i) const { return states_published_[i]; }
   /// True states of step k, live flags per vehicle, in chunks.
   void publish_swarm(std::uint64_t k, const std::vector<core::VehicleState>& truth, const std::vector<char>& live);
 
@@ -80,6 +87,7 @@ class Transport {
   CommandEnvelope envelope_;
   std::unique_ptr<dds::Participant> p_;
   std::vector<dds::Writer<dds::msg::VehicleState>> state_w_;
+  std::vector<std::uint64_t> states_published_;
   std::vector<dds::Reader<dds::msg::Command>> cmd_r_;
   dds::Reader<dds::msg::Plan> plan_r_;
   dds::Writer<dds::msg::SwarmState> swarm_w_;

@@ -83,6 +83,7 @@ void write_metrics_json(const std::string& path, const RunInfo& info, const RunM
     o["missing_commands"] = v.missing_commands;
     o["rejected_commands"] = v.rejected_commands;
     o["foreign_commands"] = v.foreign_commands;
+    o["states_published"] = v.states_published;
     o["lost"] = v.lost;
     o["lost_reason"] = v.lost_reason;
     o["lost_at_s"] = v.lost ? nlohmann::json(v.lost_at_s) : nlohmann::json(nullptr);

@@ -50,6 +50,12 @@ Vendor resolve_vendor(const std::string& cli_value);
 // Named QoS profiles (identical on both vendors; see qos_spec()).
 //  State   : reliable, keep-last 1, volatile.       sim -> agent, newest state only.
 //  Command : reliable, keep-last 1, volatile.       agent -> sim, newest command only.
+//            Their writers keep the last kRepairDepth samples (readers still 1):
+//            a reader that lost samples (a recorder starved of CPU, its socket
+//            full) gets them repaired instead of skipped. A reader delivers in
+//            order either way (a lost sample costs one NACK round trip whether
+//            the writer answers with the sample or with a gap), so a keep-last 1
+//            reader waits no longer for the newest.
 //  Plan    : reliable, transient-local, keep-last 1 per instance (key vehicle_id):
 //            a late-joining reader receives every vehicle's current plan.
 //  Swarm   : best effort, keep-last 1, volatile.    monitoring, loss tolerated.
@@ -80,7 +86,10 @@ struct QosSpec {
   std::int64_t liveliness_lease_ns = 0;  // 0: infinite lease
   bool liveliness_manual = false;         // MANUAL_BY_TOPIC (writer asserts), else AUTOMATIC
   std::int64_t max_blocking_ns = 100'000'000;  // reliable writer max blocking time
+  int writer_depth = 0;           // keep-last: a writer keeps max(depth, writer_depth) samples per instance
 };
+// State and Command writers' history: 1 s at the 1 kHz step.
+constexpr int kRepairDepth = 1000;
 QosSpec qos_spec(QosProfile q);
 
 // The message types that can be topics.

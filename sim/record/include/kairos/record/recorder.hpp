@@ -42,6 +42,7 @@ struct VehicleMetrics {
   // Filled by the distributed sim (zero in process):
   std::uint64_t late_commands = 0, missing_commands = 0, rejected_commands = 0;
   std::uint64_t foreign_commands = 0;  ///< distributed: command samples from a writer that is not the vehicle's agent
+  std::uint64_t states_published = 0;  ///< distributed: state samples the sim wrote to this vehicle (re-sends included)
   bool lost = false;
   std::string lost_reason;
   double lost_at_s = -1.0;
