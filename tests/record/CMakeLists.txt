@@ -37,12 +37,13 @@ add_test(NAME record_distributed_run
   COMMAND kairos run ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml --record --no-plot --domain ${_record_domain} --out ${_drun})
 set_tests_properties(record_distributed_run PROPERTIES LABELS record FIXTURES_SETUP record_distributed TIMEOUT 120)
 add_test(NAME record_distributed_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_drun}/run.mcap --csv ${_drun}/trajectory.csv --viz)
-# retry: the state and command writers are reliable keep-last 1, so a sample
-# the recorder's socket drops while the recorder is starved of CPU cannot be
-# repaired once a newer one exists. On the shared 2-core box at load 15-20,
-# 2 of 7 runs failed (one lost a burst: steps 11522-12000 of both vehicles).
-# bench/FINDINGS.md "Recording over DDS" has the numbers and the way out
-# (deeper writer history on those topics, or a larger receive buffer).
+# retry: the state and command writers keep dds::kRepairDepth samples and the
+# lockstep sim waits (at most 200 ms every kRepairDepth/4 steps) for every
+# state to be acknowledged, so the recorder stays within that history unless
+# it gets almost no CPU for seconds. Before that pacing, 2 of 2 runs at load
+# ~20 lost 3300-3400 of 12001 states per vehicle (the sim outran the recorder);
+# with it 1 of 1 passed. Kept in retry until more runs under load show it
+# holds (bench/FINDINGS.md "Recording overhead").
 set_tests_properties(record_distributed_foxglove PROPERTIES LABELS "record;retry" FIXTURES_REQUIRED record_distributed TIMEOUT 60)
 
 # kairos-record alone on a silent domain: exit 2 after --start-timeout-s, and
