@@ -38,7 +38,7 @@ add_test(NAME record_distributed_run
 set_tests_properties(record_distributed_run PROPERTIES LABELS record FIXTURES_SETUP record_distributed TIMEOUT 120)
 add_test(NAME record_distributed_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_drun}/run.mcap --csv ${_drun}/trajectory.csv --viz)
 # retry: the state and command writers keep dds::kRepairDepth samples and the
-# lockstep sim waits (at most 200 ms every kRepairDepth/4 steps) for every
+# lockstep sim waits (at most 100 ms every kRepairDepth/4 steps) for every
 # state to be acknowledged, so the recorder stays within that history unless
 # it gets almost no CPU for seconds. Before that pacing, 2 of 2 runs at load
 # ~20 lost 3300-3400 of 12001 states per vehicle (the sim outran the recorder);

@@ -22,12 +22,15 @@ namespace {
 constexpr std::int64_t kDeathGraceNs = 300'000'000;
 constexpr std::int64_t kResendNs = 100'000'000;  // lockstep: re-send an unanswered state after this
 constexpr std::int64_t kMaxWaitNs = 20'000'000;  // every wait re-checks stop and the losses this often
-// Lockstep: every kAckEvery steps the sim waits (at most kAckWait) until every
-// state written so far is acknowledged by every reader, so a reader slower than
-// the run (kairos-record on a loaded host) stays within the writers' history of
-// dds::kRepairDepth samples and misses none; readers that keep up cost nothing.
+// Lockstep, when a state topic has a reader besides the agent (kairos-record):
+// every kAckEvery steps the sim waits (at most kAckWait) until every state
+// written so far is acknowledged by every reader, so a reader slower than the
+// run stays within the writers' history of dds::kRepairDepth samples and misses
+// none. Not without such a reader: acknowledgements come with the writer's
+// heartbeats, so each wait costs up to a heartbeat period even when all keep up.
+// kAckWait stays well below kDeathGraceNs: the agents are silent while the sim waits.
 constexpr std::uint64_t kAckEvery = dds::kRepairDepth / 4;
-constexpr auto kAckWait = 200ms;
+constexpr auto kAckWait = 100ms;
 // Playout, real time: a held command older than its playout step by more than
 // this gives thrust only (collect_playout_locked). Loaded-host runs at rate 2
 // see ages beyond the playout of at most 13-31 steps, outages 100+ steps.
@@ -219,7 +222,7 @@ record::ExitReason SimNode::run_lockstep() {
     collect_locked(k);
     l.unlock();
     advance(k);
-    if ((k + 1) % kAckEvery == 0) transport_.drain_states(kAckWait);
+    if ((k + 1) % kAckEvery == 0 && transport_.states_shared()) transport_.drain_states(kAckWait);
   }
   return record::ExitReason::kCompleted;
 }

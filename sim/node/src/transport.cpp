@@ -158,6 +158,12 @@ bool Transport::drain_states(std::chrono::milliseconds timeout) {
   return all;
 }
 
+bool Transport::states_shared() const {
+  for (const auto& w : state_w_)
+    if (w.matched_count() > 1) return true;
+  return false;
+}
+
 int Transport::start(const std::vector<core::VehicleState>& truth, double timeout_s, const std::atomic<bool>& stop,
                      std::vector<msg::Plan>& plans) {
   const auto t0 = std::chrono::steady_clock::now();

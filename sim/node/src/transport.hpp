@@ -47,6 +47,8 @@ class Transport {
   /// by every matched reader, so that a reader behind (a recorder) gets its
   /// repairs before the sim exits. False when the time ran out.
   bool drain_states(std::chrono::milliseconds timeout);
+  /// Some vehicle's state topic has a reader besides its agent (a recorder, a monitor).
+  bool states_shared() const;
   /// How many states publish_states wrote to vehicle i (the sim's thread only).
   std::uint64_t states_published(std::size_t i) const { return states_published_[i]; }
   /// True states of step k, live flags per vehicle, in chunks.
