@@ -12,12 +12,13 @@
 //     --security: the kairos side at each DDS Security level (interleaved in
 //     every round; by_security in latency.json); the raw side stays plain.
 //
-//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--security L,...] [--out DIR]
+//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--security L,...] [--record] [--out DIR]
 //     For each N: `kairos run scenarios/catch.yaml --agents N --dds V --mode M
 //     --no-plot --out DIR/N`, sampling VmRSS of the kairos-agent processes.
 //     Writes DIR/scale.json and DIR/scale.png. --security: each N at every
 //     level (`kairos run --secure`), points carry "security" and
-//     rtf_ratio_over_off.
+//     rtf_ratio_over_off. --record: each plain point again with --record
+//     (DIR/N-record): RTF ratio, MB per vehicle-second.
 //
 //   kairos-bench network [--dds cyclone,fastdds] [--delays-ms 0,1,2,5,10,20,50] [--loss-pct 0,1,5] [--out DIR]
 //                        [--jitter-ms J] [--controller smc_tbg|lee] [--playout auto|none|N]
@@ -28,6 +29,7 @@
 // 2 a benchmark could not run, 3 usage, 4 network: skipped (no root or no
 // network namespaces; one line says which), 130 interrupted.
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -584,11 +586,12 @@ struct ScaleOptions {
   double rate = 1.0;
   bool raw = false;
   std::string security = "off";  // levels (parse_security), each N runs at every one
+  bool record = false;  ///< also each plain N with --record: real-time factor with/without, file size
 };
 
 // One `kairos run` of N agents; secure with the identities of secure_dir unless it is "".
 json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out,
-                 const std::string& secure_dir) {
+                 const std::string& secure_dir, bool record = false) {
   timed_out = false;
   kb::make_dirs(dir);
   std::vector<std::string> argv{bin + "/kairos", "run", o.scenario, "--agents", std::to_string(n), "--dds", o.dds,
@@ -596,6 +599,7 @@ json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std
                                 "--no-plot", "--out", dir};
   if (o.mode == "realtime") argv.insert(argv.end(), {"--rate", std::to_string(o.rate)});
   if (!secure_dir.empty()) argv.insert(argv.end(), {"--secure", secure_dir});
+  if (record) argv.push_back("--record");
   const double t0 = kb::mono_s();
   kb::Child run(argv, dir + ".kairos.log");
   std::map<pid_t, long> peak_kb;        // per agent pid: max VmRSS
@@ -776,6 +780,24 @@ int cmd_scale(const ScaleOptions& o_in) {
                    n, num("realtime_factor"), num("late_fraction"), num("p99_age_steps"), num("rss_mb_per_agent"),
                    num("rss_mb_per_agent_max"), num("rss_anon_mb_per_agent"), num("pss_mb_per_agent"), num("discovery_s"), p["success"].get<bool>() ? "yes" : "NO",
                    timed_out ? " (TIMED OUT)" : "");
+    if (o.record && level == "off" && !timed_out && !g_stop.load()) {
+      // Interleaved with the point above: the same N with --record (kairos-record beside the run;
+      // kairos run refuses --record with --secure, so plain points only).
+      bool rec_timed_out = false;
+      const std::string rdir = o.out + "/" + std::to_string(n) + "-record";
+      json r = scale_point(o, bin, n, rdir, rec_timed_out, "", true);
+      struct stat st{};
+      const double mb = ::stat((rdir + "/run.mcap").c_str(), &st) == 0 ? static_cast<double>(st.st_size) / 1e6 : NAN;
+      const double vs = num("sim_s") * n;
+      r["mcap_mb"] = std::isfinite(mb) ? json(mb) : json(nullptr);
+      r["mb_per_vehicle_s"] = std::isfinite(mb) && vs > 0 ? json(mb / vs) : json(nullptr);
+      const double rtf = r["realtime_factor"].is_number() ? r["realtime_factor"].get<double>() : NAN;
+      p["record"] = r;
+      p["record_rtf_ratio"] = rtf > 0 && num("realtime_factor") > 0 ? json(rtf / num("realtime_factor")) : json(nullptr);
+      std::fprintf(stderr, "  N=%d --record: rtf %.2f (%.2f of without), run.mcap %.1f MB, %.3f MB per vehicle-second%s\n", n,
+                   rtf, rtf / num("realtime_factor"), mb, mb / vs, rec_timed_out ? " (TIMED OUT)" : "");
+      if (!r["success"].get<bool>()) rc = 1;
+    }
       if (o.raw && li == 0 && !timed_out && !g_stop.load()) {
         // Interleaved with the kairos point: the bare prototype (always plain) at the same N and mode.
         const long steps = p.contains("sim_s") && p["sim_s"].is_number()
@@ -849,6 +871,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   sc->add_option("--out", so.out, "output directory (default bench-out/scale-<dds>-<mode>)");
   sc->add_option("--scenario", so.scenario, "scenario (default scenarios/catch.yaml)");
+  sc->add_flag("--record", so.record, "after each N also run it with --record: real-time factor with and without, MB per vehicle-second");
   sc->add_flag("--raw", so.raw, "after each N also run the bare prototype in the same mode (vendor API, N pong processes)");
   sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 900: Fast DDS needs ~330 s for N = 64 on 2 cores)")
       ->check(CLI::PositiveNumber);

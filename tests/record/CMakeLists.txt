@@ -37,12 +37,13 @@ add_test(NAME record_distributed_run
   COMMAND kairos run ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml --record --no-plot --domain ${_record_domain} --out ${_drun})
 set_tests_properties(record_distributed_run PROPERTIES LABELS record FIXTURES_SETUP record_distributed TIMEOUT 120)
 add_test(NAME record_distributed_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_drun}/run.mcap --csv ${_drun}/trajectory.csv --viz)
-# retry: the state and command writers are reliable keep-last 1, so a sample
-# the recorder's socket drops while the recorder is starved of CPU cannot be
-# repaired once a newer one exists. On the shared 2-core box at load 15-20,
-# 2 of 7 runs failed (one lost a burst: steps 11522-12000 of both vehicles).
-# bench/FINDINGS.md "Recording over DDS" has the numbers and the way out
-# (deeper writer history on those topics, or a larger receive buffer).
+# retry: the state and command writers keep dds::kRepairDepth samples and the
+# lockstep sim waits (at most 100 ms every kRepairDepth/4 steps) for every
+# state to be acknowledged, so the recorder stays within that history unless
+# it gets almost no CPU for seconds. Before that pacing, 2 of 2 runs at load
+# ~20 lost 3300-3400 of 12001 states per vehicle (the sim outran the recorder);
+# with it 1 of 1 passed. Kept in retry until more runs under load show it
+# holds (bench/FINDINGS.md "Recording overhead").
 set_tests_properties(record_distributed_foxglove PROPERTIES LABELS "record;retry" FIXTURES_REQUIRED record_distributed TIMEOUT 60)
 
 # kairos-record alone on a silent domain: exit 2 after --start-timeout-s, and
@@ -76,3 +77,27 @@ add_test(NAME record_interrupted_run
 set_tests_properties(record_interrupted_run PROPERTIES LABELS record FIXTURES_SETUP record_interrupted TIMEOUT 60)
 add_test(NAME record_interrupted_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_irun}/run.mcap --min-states 100)
 set_tests_properties(record_interrupted_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_interrupted TIMEOUT 60)
+
+# The recorder keeps up with N = 16 at 1 kHz real time: for every vehicle,
+# run.mcap holds exactly as many states as the sim says it published
+# (metrics.json states_published), plus commands and the plan (counts.mjs).
+# catch-short.yaml (3 s). The flight's own criteria may fail on a loaded host
+# (agents declared lost, the sim then stops publishing to them), so exit 1 is
+# accepted: the property is recorded == published, not lateness; exit 2 (the
+# recorder failed, middleware) is not.
+kairos_reserve_domains(_rt16_domain 1)
+set(_rt16 ${CMAKE_CURRENT_BINARY_DIR}/realtime16_run)
+add_test(NAME record_realtime16_run
+  COMMAND sh -c "rm -rf ${_rt16}; $<TARGET_FILE:kairos> run ${PROJECT_SOURCE_DIR}/tests/distributed/catch-short.yaml --agents 16 --mode realtime --record --no-plot --domain ${_rt16_domain} --out ${_rt16}; rc=$?; echo \"kairos exited $rc\"; test $rc -le 1")
+set_tests_properties(record_realtime16_run PROPERTIES LABELS record FIXTURES_SETUP record_rt16 TIMEOUT 120)
+add_test(NAME record_realtime16_counts COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/counts.mjs ${_rt16} --vehicles 16)
+set_tests_properties(record_realtime16_counts PROPERTIES LABELS record FIXTURES_REQUIRED record_rt16 TIMEOUT 60)
+
+# A multi-host run across network namespaces recorded on the agents' host
+# (tests/distributed/run.sh case record; skipped without root / ip netns).
+kairos_reserve_domains(_multihost_domain 1)
+add_test(NAME record_multihost
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/distributed/run.sh --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+          --src ${PROJECT_SOURCE_DIR} record cyclone ${_multihost_domain})
+set_tests_properties(record_multihost PROPERTIES LABELS "record;distributed" SKIP_RETURN_CODE 77 TIMEOUT 180
+  RESOURCE_LOCK kairos_netns FIXTURES_REQUIRED kairos_netns ENVIRONMENT "KN_WORK=${CMAKE_CURRENT_BINARY_DIR}/netns")

@@ -26,6 +26,15 @@ namespace {
 constexpr std::int64_t kDeathGraceNs = 300'000'000;
 constexpr std::int64_t kResendNs = 100'000'000;  // lockstep: re-send an unanswered state after this
 constexpr std::int64_t kMaxWaitNs = 20'000'000;  // every wait re-checks stop and the losses this often
+// Lockstep, when a state topic has a reader besides the agent (kairos-record):
+// every kAckEvery steps the sim waits (at most kAckWait) until every state
+// written so far is acknowledged by every reader, so a reader slower than the
+// run stays within the writers' history of dds::kRepairDepth samples and misses
+// none. Not without such a reader: acknowledgements come with the writer's
+// heartbeats, so each wait costs up to a heartbeat period even when all keep up.
+// kAckWait stays well below kDeathGraceNs: the agents are silent while the sim waits.
+constexpr std::uint64_t kAckEvery = dds::kRepairDepth / 4;
+constexpr auto kAckWait = 100ms;
 // Playout, real time: a held command older than its playout step by more than
 // this gives thrust only (collect_playout_locked). Loaded-host runs at rate 2
 // see ages beyond the playout of at most 13-31 steps, outages 100+ steps.
@@ -217,6 +226,7 @@ record::ExitReason SimNode::run_lockstep() {
     collect_locked(k);
     l.unlock();
     advance(k);
+    if ((k + 1) % kAckEvery == 0 && transport_.states_shared()) transport_.drain_states(kAckWait);
   }
   return record::ExitReason::kCompleted;
 }
@@ -316,6 +326,7 @@ int SimNode::run() {
     // The sim rejects before the World (which would hold the last valid command): only valid commands reach it.
     v.rejected_commands = transport_.slot(i).rejected;
     v.foreign_commands = transport_.slot(i).foreign;
+    v.states_published = transport_.states_published(i);
     v.late_commands = loss_[i].late;
     v.missing_commands = loss_[i].missing;
     v.lost = loss_[i].lost;
@@ -341,6 +352,8 @@ int SimNode::run() {
     transport_.publish_swarm(m.steps ? m.steps - 1 : 0, truth_, detector_.live_flags());
     std::this_thread::sleep_for(5ms);
   }
+  if (!transport_.drain_states(2000ms))
+    std::fprintf(stderr, "kairos-sim: some state samples still unacknowledged after 2 s (a reader, e.g. a recorder, missed them)\n");
 
   std::printf("kairos-sim: %s, %zu vehicle(s), %s over %s: %s\n", s.name.c_str(), n_, info.mode.c_str(), info.dds.c_str(),
               info.success ? "success" : ("FAILED: " + info.failure).c_str());
