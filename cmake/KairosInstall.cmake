@@ -1,6 +1,6 @@
 # Install and export rules (included last by the top CMakeLists.txt, so every
 # target exists). `cmake --install build --prefix P` gives
-#   P/bin/                kairos, kairos-sim, kairos-agent, kairos-planner, kairos-record, kairos-dds-probe
+#   P/bin/                kairos, kairos-sim, kairos-agent, kairos-planner, kairos-record, kairos-foxglove, kairos-dds-probe
 #   P/<libdir>/kairos/    the DDS plugins (libkairos-dds-<vendor>.so)
 #   P/<libdir>/           the pure libraries (static) and cmake/kairos/ (find_package(kairos))
 #   P/include/kairos/     their headers: core, control, plan, dynamics
@@ -30,7 +30,7 @@ configure_file(${PROJECT_SOURCE_DIR}/tools/plot_run.py ${KAIROS_BUILD_DATADIR}/p
 configure_file(${PROJECT_SOURCE_DIR}/tools/plot_sweep.py ${KAIROS_BUILD_DATADIR}/plot_sweep.py COPYONLY)
 
 # --- executables, plugins, data ---------------------------------------------
-foreach(_t kairos kairos-sim kairos-agent kairos-planner kairos-record kairos-dds-probe)
+foreach(_t kairos kairos-sim kairos-agent kairos-planner kairos-record kairos-foxglove kairos-dds-probe)
   if(TARGET ${_t})
     install(TARGETS ${_t} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()

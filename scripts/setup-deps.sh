@@ -12,6 +12,7 @@ PACKAGES=(
   libfastrtps-dev fastddsgen fastdds-tools
   iproute2 procps
   liblz4-dev libzstd-dev
+  libboost-dev            # kairos-foxglove: Boost.Beast WebSocket server (header-only)
   openssl libssl-dev      # DDS Security: `kairos security init` (openssl tool), file checks (libcrypto)
 )
 # Node.js runs Foxglove's own MCAP readers in the `record` tests; Debian's

@@ -27,7 +27,7 @@ fg::Vector3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 std::uint64_t to_ns(double s) { return s > 0 ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0; }
 }  // namespace
 
-FoxgloveView::FoxgloveView(McapWriter& w, FoxgloveViewOptions o)
+FoxgloveView::FoxgloveView(MessageSink& w, FoxgloveViewOptions o)
     : w_(w),
       o_(o),
       s_tf_(w.add_schema(fg::kFrameTransforms, "omgidl", fg::frame_transforms_idl())),

@@ -76,3 +76,15 @@ add_test(NAME record_interrupted_run
 set_tests_properties(record_interrupted_run PROPERTIES LABELS record FIXTURES_SETUP record_interrupted TIMEOUT 60)
 add_test(NAME record_interrupted_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_irun}/run.mcap --min-states 100)
 set_tests_properties(record_interrupted_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_interrupted TIMEOUT 60)
+
+# The live view: Foxglove's own WebSocket client (@foxglove/ws-protocol on
+# ws) connected to kairos-foxglove during a real-time catch receives every
+# kairos topic advertised as in a recording, decodes vehicle states equal to
+# trajectory.csv's, unsubscribes cleanly; a second bridge on the same port
+# exits 2; SIGINT exits 130 (tests/record/live.mjs).
+kairos_reserve_domains(_live_domain 1)
+add_test(NAME record_foxglove_live
+  COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/live.mjs --foxglove $<TARGET_FILE:kairos-foxglove>
+          --kairos $<TARGET_FILE:kairos> --scenario ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml
+          --domain ${_live_domain} --out ${CMAKE_CURRENT_BINARY_DIR}/live)
+set_tests_properties(record_foxglove_live PROPERTIES LABELS record TIMEOUT 180)

@@ -25,20 +25,9 @@ namespace msg = dds::msg;
 namespace topics = dds::topics;
 using Clock = std::chrono::steady_clock;
 
-// Every kairos topic, in the two groups the recorder subscribes: the swarm-wide
-// topics and each vehicle's. The one list to extend when dds/topics.hpp gains
-// a topic; the rest of the recorder is generic in the message type.
-template <class F>
-void for_each_swarm_topic(F&& f) {
-  f(topics::kPlan);
-  f(topics::kSwarm);
-  f(topics::kStatus);
-}
-template <class F>
-void for_each_vehicle_topic(std::uint32_t id, F&& f) {
-  f(topics::vehicle_state(id));
-  f(topics::vehicle_command(id));
-}
+// Every kairos topic (dds/topics.hpp); the recorder is generic in the message type.
+using topics::for_each_swarm_topic;
+using topics::for_each_vehicle_topic;
 
 // The topic's own QoS, except keep-all for the keep-last-1 reliable vehicle
 // topics (see recorder_node.hpp): the same reliability and durability, so it

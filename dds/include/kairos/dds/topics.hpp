@@ -45,5 +45,20 @@ inline Topic<msg::Command> vehicle_command(std::uint32_t id) {
   return {vehicle_prefix(id) + "/command", QosProfile::Command};
 }
 
+// Every topic, in two groups: the swarm-wide ones and each vehicle's; f is
+// called with each Topic<T>. The one list passive readers (kairos-record,
+// kairos-foxglove) subscribe, to extend with each new topic above.
+template <class F>
+void for_each_swarm_topic(F&& f) {
+  f(kPlan);
+  f(kSwarm);
+  f(kStatus);
+}
+template <class F>
+void for_each_vehicle_topic(std::uint32_t id, F&& f) {
+  f(vehicle_state(id));
+  f(vehicle_command(id));
+}
+
 }  // namespace topics
 }  // namespace kairos::dds

@@ -6,7 +6,8 @@
 //                             the plan's contact point), the contact points (each plan's
 //                             target_w) and their ring; each vehicle's path so far
 //   /kairos/viz/vehicle/<i>   kairos::viz::VehiclePlot   distance to target, speed, thrust
-// emitted at `rate_hz` of sim time. Fed with the samples the recording sees,
+// emitted at `rate_hz` of sim time, into a MessageSink (an MCAP file, or the
+// live connection of kairos-foxglove). Fed with the samples the recording sees,
 // so the in-process run and kairos-record produce the same channels. The
 // leading slash lets Foxglove message paths name the topics unquoted
 // (/kairos/viz/vehicle/0.thrust_n).
@@ -31,7 +32,7 @@ struct FoxgloveViewOptions {
 
 class FoxgloveView {
  public:
-  explicit FoxgloveView(McapWriter& w, FoxgloveViewOptions o = {});
+  explicit FoxgloveView(MessageSink& w, FoxgloveViewOptions o = {});
 
   void plan(const dds::msg::Plan& m);
   void state(const dds::msg::VehicleState& m);
@@ -55,7 +56,7 @@ class FoxgloveView {
   };
   void emit(std::uint64_t log_ns, std::uint64_t pub_ns);
 
-  McapWriter& w_;
+  MessageSink& w_;
   FoxgloveViewOptions o_;
   SchemaId s_tf_, s_scene_, s_plot_;
   ChannelId c_tf_, c_scene_;

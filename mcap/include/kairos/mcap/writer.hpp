@@ -49,7 +49,25 @@ struct WriterOptions {
 using SchemaId = std::uint16_t;   // 1.. (0 = no schema)
 using ChannelId = std::uint16_t;  // 0..
 
-class McapWriter {
+// Where channel messages go: an MCAP file (McapWriter) or a live Foxglove
+// connection (record/bridge, kairos-foxglove). The publish time is the
+// sample's own time; a sink without one (the live protocol) ignores it.
+class MessageSink {
+ public:
+  virtual ~MessageSink() = default;
+  virtual SchemaId add_schema(std::string_view name, std::string_view encoding, std::string_view data) = 0;
+  // schema 0 = schemaless channel.
+  virtual ChannelId add_channel(std::string_view topic, std::string_view message_encoding, SchemaId schema,
+                                const std::map<std::string, std::string>& metadata = {}) = 0;
+  virtual void write(ChannelId channel, std::uint32_t sequence, std::uint64_t log_time_ns,
+                     std::uint64_t publish_time_ns, const std::uint8_t* data, std::size_t size) = 0;
+  void write(ChannelId channel, std::uint32_t sequence, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
+             const std::vector<std::uint8_t>& data) {
+    write(channel, sequence, log_time_ns, publish_time_ns, data.data(), data.size());
+  }
+};
+
+class McapWriter final : public MessageSink {
  public:
   // Creates (truncates) `path` and writes the magic and Header.
   McapWriter(const std::string& path, WriterOptions options = {});
@@ -59,16 +77,12 @@ class McapWriter {
   McapWriter(const McapWriter&) = delete;
   McapWriter& operator=(const McapWriter&) = delete;
 
-  SchemaId add_schema(std::string_view name, std::string_view encoding, std::string_view data);
-  // schema 0 = schemaless channel.
+  SchemaId add_schema(std::string_view name, std::string_view encoding, std::string_view data) override;
   ChannelId add_channel(std::string_view topic, std::string_view message_encoding, SchemaId schema,
-                        const std::map<std::string, std::string>& metadata = {});
+                        const std::map<std::string, std::string>& metadata = {}) override;
   void write(ChannelId channel, std::uint32_t sequence, std::uint64_t log_time_ns,
-             std::uint64_t publish_time_ns, const std::uint8_t* data, std::size_t size);
-  void write(ChannelId channel, std::uint32_t sequence, std::uint64_t log_time_ns,
-             std::uint64_t publish_time_ns, const std::vector<std::uint8_t>& data) {
-    write(channel, sequence, log_time_ns, publish_time_ns, data.data(), data.size());
-  }
+             std::uint64_t publish_time_ns, const std::uint8_t* data, std::size_t size) override;
+  using MessageSink::write;
   // Ends the current chunk now (records reach the file; a reader of a file
   // cut short after this point still finds them).
   void flush_chunk();
