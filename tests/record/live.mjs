@@ -6,7 +6,7 @@
 // - serverInfo, then every kairos topic of the run advertised (plan, swarm,
 //   status, each vehicle's state and command) with encoding cdr,
 //   schemaEncoding omgidl, the schema name of its type and an IDL schema
-//   @foxglove/omgidl-parser parses; the Foxglove 3-D channels too;
+//   @foxglove/omgidl-parser parses; the Foxglove 3-D and Plot channels too;
 // - N states of vehicle 0 decoded by @foxglove/omgidl-serialization from
 //   the advertised schema: id 0, step strictly increasing, t_s = step * dt,
 //   finite, unit quaternion, log time a wall-clock time not going back;
@@ -80,6 +80,7 @@ for (let i = 0; i < vehicles; ++i) {
 const vizTypes = new Map([
   ["/kairos/viz/tf", "foxglove::FrameTransforms"],
   ["/kairos/viz/scene", "foxglove::SceneUpdate"],
+  ...Array.from({ length: vehicles }, (_, i) => [`/kairos/viz/vehicle/${i}`, "kairos::viz::VehiclePlot"]),
 ]);
 
 rmSync(opt.out, { recursive: true, force: true });
@@ -116,7 +117,8 @@ try {
   client.on("advertise", (list) => {
     for (const ch of list) {
       if (channels.has(ch.topic)) fail(`${ch.topic} advertised twice`);
-      const want = kairosTypes.get(ch.topic) ?? vizTypes.get(ch.topic);
+      const want = kairosTypes.get(ch.topic) ?? vizTypes.get(ch.topic) ??
+                   (/^\/kairos\/viz\/vehicle\/[0-9]+$/.test(ch.topic) ? "kairos::viz::VehiclePlot" : undefined);
       if (!want) {
         fail(`unexpected channel ${ch.topic}`);
         continue;

@@ -33,6 +33,7 @@ constexpr auto kHttpTimeout = std::chrono::seconds(10);       // the upgrade req
 constexpr auto kHandshakeTimeout = std::chrono::seconds(10);  // WebSocket handshake and close
 constexpr auto kIdleTimeout = std::chrono::seconds(30);       // pinged at half of it, dropped when silent
 constexpr auto kStopTimeout = std::chrono::seconds(3);
+constexpr std::size_t kMaxClientMessage = 1u << 20;           // a longer client message closes the connection
 
 enum StatusLevel { kInfo = 0, kWarning = 1, kError = 2 };
 
@@ -60,7 +61,8 @@ Json channel_json(ChannelId id, const ChannelInfo& c) {
 }
 
 std::string status_json(StatusLevel level, const std::string& message) {
-  return Json{{"op", "status"}, {"level", level}, {"message", message}}.dump();
+  // The message may quote client input: invalid UTF-8 is replaced, not thrown.
+  return Json{{"op", "status"}, {"level", level}, {"message", message}}.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 class Session;
@@ -75,6 +77,7 @@ struct FoxgloveServer::Impl {
 
   ServerOptions opt;
   std::string session_id;
+  std::uint16_t port = 0;  // the bound one
   std::atomic<ChannelId> next_channel{1};
   std::atomic<std::size_t> n_clients{0};
   std::atomic<std::uint64_t> n_sent{0}, n_dropped{0};
@@ -169,6 +172,7 @@ class Session : public std::enable_shared_from_this<Session> {
     t.idle_timeout = kIdleTimeout;
     t.keep_alive_pings = true;
     ws_.set_option(t);
+    ws_.read_message_max(kMaxClientMessage);
     ws_.set_option(websocket::stream_base::decorator([name = srv_.opt.name](websocket::response_type& res) {
       res.set(http::field::server, name);
       res.set(http::field::sec_websocket_protocol, kSubprotocol);
@@ -254,6 +258,7 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   void enqueue(Out o) {
+    if (closing_) return;  // the close handshake is the last write
     queued_bytes_ += o.size();
     q_.push_back(std::move(o));
     if (!writing_) write_front();
@@ -347,6 +352,8 @@ FoxgloveServer::FoxgloveServer(ServerOptions options) : impl_(std::make_unique<I
     throw ListenError("cannot listen on " + where + ": permission denied (ports below 1024 need privileges; choose --port 8765)");
   if (!ec) m.acceptor.listen(net::socket_base::max_listen_connections, ec);
   if (ec) throw ListenError("cannot listen on " + where + ": " + ec.message());
+  m.port = m.acceptor.local_endpoint(ec).port();
+  if (ec) throw ListenError("cannot listen on " + where + ": " + ec.message());
   m.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch().count());
   m.accept();
   std::packaged_task<void()> task([&m] { m.ioc.run(); });
@@ -356,11 +363,7 @@ FoxgloveServer::FoxgloveServer(ServerOptions options) : impl_(std::make_unique<I
 
 FoxgloveServer::~FoxgloveServer() { stop(); }
 
-std::uint16_t FoxgloveServer::port() const {
-  error_code ec;
-  const auto ep = impl_->acceptor.local_endpoint(ec);
-  return ec ? impl_->opt.port : ep.port();
-}
+std::uint16_t FoxgloveServer::port() const { return impl_->port; }
 
 ChannelId FoxgloveServer::add_channel(ChannelInfo c) {
   Impl& m = *impl_;

@@ -14,7 +14,8 @@
 // Back-pressure: a client whose unsent data exceeds client_queue_bytes loses
 // Message Data frames (counted in dropped()) until its queue drains; control
 // messages are never dropped. A client that stops answering WebSocket pings
-// is disconnected after kIdleTimeout.
+// is disconnected after 30 s; a client message over 1 MiB closes its
+// connection.
 #pragma once
 
 #include <atomic>
@@ -74,7 +75,8 @@ class FoxgloveServer {
   /// Sends each message to the clients subscribed to its channel.
   void publish(std::vector<Outgoing> batch);
   /// Closes every connection (WebSocket close, going away) and the listening
-  /// socket, and joins the I/O thread, within kStopTimeout. Idempotent.
+  /// socket, and joins the I/O thread, within 3 s (clients that do not
+  /// answer the close are cut off). Idempotent.
   void stop();
 
   std::size_t clients() const;          ///< connected WebSocket clients now
