@@ -22,7 +22,7 @@ echo "== cmake --install $build --prefix $prefix"
 "$cmake" --install "$build" --prefix "$prefix" >"$tmp/install.log" 2>&1 || { cat "$tmp/install.log"; fail "install"; }
 
 echo "== layout"
-for f in bin/kairos bin/kairos-sim bin/kairos-agent bin/kairos-planner bin/kairos-record bin/kairos-dds-probe \
+for f in bin/kairos bin/kairos-sim bin/kairos-agent bin/kairos-planner bin/kairos-record bin/kairos-foxglove bin/kairos-dds-probe \
          share/kairos/plot_run.py share/kairos/scenarios/catch.yaml include/kairos/control/controller.hpp \
          include/kairos/core/state.hpp include/kairos/plan/mission.hpp include/kairos/dynamics/airframe.hpp; do
   [ -e "$prefix/$f" ] || fail "$f not installed"

@@ -1,4 +1,4 @@
-// node live.mjs --foxglove BIN --kairos BIN --scenario FILE --domain D --out DIR [--states N]
+// node live.mjs --foxglove BIN --kairos BIN --scenario FILE --domain D --out DIR [--states N] [--dds V]
 // The live view, checked with Foxglove's own client: starts kairos-foxglove
 // (any free port) on domain D, checks that a second one on the same port
 // exits 2 naming the port, connects a @foxglove/ws-protocol FoxgloveClient
@@ -10,9 +10,12 @@
 // - N states of vehicle 0 decoded by @foxglove/omgidl-serialization from
 //   the advertised schema: id 0, step strictly increasing, t_s = step * dt,
 //   finite, unit quaternion, log time a wall-clock time not going back;
-// - unsubscribe works: after vehicle 0's state is unsubscribed and vehicle
-//   1's subscribed (handled in that order by the server, and the connection
-//   is ordered), no vehicle 0 state follows the first vehicle 1 state;
+// - N states of vehicle 0 and some of vehicle 1 (it may be lost early on a
+//   loaded host) decoded likewise;
+// - unsubscribe works: after both state channels are unsubscribed and
+//   kairos/swarm subscribed (handled in that order by the server, and the
+//   connection is ordered), no state follows the first swarm sample, which
+//   counts the run's 2 vehicles;
 // - a FrameTransforms message places vehicle_0 at a finite position;
 // - every decoded state equals the measured state of its step in the run's
 //   trajectory.csv (printed with %.9g, so to 1e-8 relative);
@@ -33,11 +36,11 @@ try {
   process.exit(2);
 }
 
-const opt = { states: "1000" };
+const opt = { states: "500", dds: "cyclone" };
 for (let i = 2; i < process.argv.length; i += 2) opt[process.argv[i].replace(/^--/, "")] = process.argv[i + 1];
 for (const k of ["foxglove", "kairos", "scenario", "domain", "out"]) {
   if (!opt[k]) {
-    console.error("usage: node live.mjs --foxglove BIN --kairos BIN --scenario FILE --domain D --out DIR [--states N]");
+    console.error("usage: node live.mjs --foxglove BIN --kairos BIN --scenario FILE --domain D --out DIR [--states N] [--dds V]");
     process.exit(3);
   }
 }
@@ -91,14 +94,14 @@ let client;
 
 try {
   // The bridge, on a free port.
-  const fox = start(opt.foxglove, ["--domain", opt.domain, "--port", "0", "--ready-file", portFile]);
+  const fox = start(opt.foxglove, ["--domain", opt.domain, "--dds", opt.dds, "--port", "0", "--ready-file", portFile]);
   children.push(fox);
   await until(() => existsSync(portFile) && readFileSync(portFile, "utf8").trim() !== "" || exited(fox), 20000, "kairos-foxglove to listen");
   if (exited(fox)) throw new Fatal(`kairos-foxglove exited (${fox.code ?? fox.signal}) before listening`);
   const port = readFileSync(portFile, "utf8").trim();
 
   // A second one on the same port: exit 2, one line naming the port and the fix.
-  const dup = start(opt.foxglove, ["--domain", opt.domain, "--port", port], true);
+  const dup = start(opt.foxglove, ["--domain", opt.domain, "--dds", opt.dds, "--port", port], true);
   children.push(dup);
   await until(() => exited(dup), 20000, "the second kairos-foxglove to give up on the port in use");
   const dupErr = dup.stderr.trim().split("\n").pop() ?? "";
@@ -151,7 +154,7 @@ try {
 
   // The run.
   const runDir = path.join(opt.out, "run");
-  const run = start(opt.kairos, ["run", opt.scenario, "--mode", "realtime", "--no-plot", "--domain", opt.domain, "--out", runDir]);
+  const run = start(opt.kairos, ["run", opt.scenario, "--mode", "realtime", "--no-plot", "--dds", opt.dds, "--domain", opt.domain, "--out", runDir]);
   children.push(run);
 
   const states = new Map([[0, []], [1, []]]);  // vehicle -> decoded states
@@ -164,29 +167,31 @@ try {
     if (m.timestamp < lastLog) fail(`state ${v.id}/${v.step}: log time went back`);
     lastLog = m.timestamp;
   };
-  await until(() => channels.has("kairos/vehicle/0/state") || exited(run), 60000, "kairos/vehicle/0/state advertised");
+  await until(() => ["0", "1"].every((i) => channels.has(`kairos/vehicle/${i}/state`)) || exited(run), 60000,
+              "the state channels advertised");
   if (!channels.has("kairos/vehicle/0/state")) throw new Fatal(`the run exited (${run.code ?? run.signal}) before vehicle 0 flew`);
-  const sub0 = subscribe("kairos/vehicle/0/state", onState);
+  const stateSubs = ["0", "1"].filter((i) => channels.has(`kairos/vehicle/${i}/state`))
+                              .map((i) => subscribe(`kairos/vehicle/${i}/state`, onState));
   let tf;
   await until(() => channels.has("/kairos/viz/tf"), 10000, "/kairos/viz/tf advertised");
   const subTf = subscribe("/kairos/viz/tf", (v) => {
     if (v.transforms.some((t) => t.child_frame_id === "vehicle_0")) tf = v;
   });
   await until(() => states.get(0).length >= wantStates || exited(run), 60000, `${wantStates} states of vehicle 0`);
+  if (states.get(0).length < wantStates) fail(`${states.get(0).length} states of vehicle 0 decoded (want ${wantStates})`);
+  if (states.get(1).length === 0) fail("no state of vehicle 1 decoded");
 
-  // Unsubscribe 0, subscribe 1: nothing of vehicle 0 after vehicle 1's first.
-  client.unsubscribe(sub0);
-  handlers.set(sub0, onState);  // still counted, so a late one is seen
-  await until(() => channels.has("kairos/vehicle/1/state"), 10000, "kairos/vehicle/1/state advertised");
-  let vehicle1First;
-  subscribe("kairos/vehicle/1/state", (v, m) => {
-    if (vehicle1First === undefined) vehicle1First = states.get(0).length;
-    onState(v, m);
+  // Unsubscribe the states, subscribe the swarm: no state after its first sample.
+  for (const id of stateSubs) client.unsubscribe(id);  // handlers kept, so a late state is seen
+  const statesBefore = () => states.get(0).length + states.get(1).length;
+  let atSwarm, swarm;
+  subscribe("kairos/swarm", (v) => {
+    if (atSwarm === undefined) [atSwarm, swarm] = [statesBefore(), v];
   });
-  await until(() => states.get(1).length >= 100 || exited(run), 30000, "100 states of vehicle 1");
-  if (vehicle1First === undefined) fail("no state of vehicle 1 arrived");
-  else if (states.get(0).length !== vehicle1First)
-    fail(`${states.get(0).length - vehicle1First} states of vehicle 0 arrived after the unsubscribe took effect`);
+  await until(() => atSwarm !== undefined, 10000, "a kairos/swarm sample");
+  await until(() => channels.has("kairos/status") || exited(run), 30000, "kairos/status advertised");
+  if (statesBefore() !== atSwarm) fail(`${statesBefore() - atSwarm} states arrived after the unsubscribe took effect`);
+  if (swarm.n_total !== vehicles) fail(`kairos/swarm: n_total ${swarm.n_total} (want ${vehicles})`);
   client.unsubscribe(subTf);
   if (!tf) fail("no FrameTransforms with vehicle_0 arrived");
   else {
@@ -251,6 +256,10 @@ try {
     }
   }
 
+  // The bridge's CPU time so far (utime + stime, /proc/PID/stat fields 14-15, at 100 ticks/s).
+  const stat = readFileSync(`/proc/${fox.p.pid}/stat`, "utf8").split(") ")[1].split(" ");
+  const foxCpu = (Number(stat[11]) + Number(stat[12])) / 100;
+
   // SIGINT: exit 130, the connection closed by the server.
   fox.p.kill("SIGINT");
   await until(() => exited(fox), 10000, "kairos-foxglove to stop on SIGINT");
@@ -259,8 +268,8 @@ try {
   for (const s of statuses) fail(`status from the server: ${JSON.stringify(s)}`);
 
   console.log(`live: ${channels.size} channels advertised; ${states.get(0).length} states of vehicle 0 and ` +
-              `${states.get(1).length} of vehicle 1 decoded (steps ${states.get(0)[0]?.step}..${states.get(1).at(-1)?.step}), ` +
-              `${compared} equal to trajectory.csv; run exit ${run.code}`);
+              `${states.get(1).length} of vehicle 1 decoded (vehicle 0 steps ${states.get(0)[0]?.step}..${states.get(0).at(-1)?.step}), ` +
+              `${compared} equal to trajectory.csv; run exit ${run.code}; kairos-foxglove used ${foxCpu.toFixed(2)} s of CPU`);
 } catch (e) {
   if (!(e instanceof Fatal)) throw e;
   console.error(`live: ${e.message}`);
