@@ -88,3 +88,16 @@ add_test(NAME record_foxglove_live
           --kairos $<TARGET_FILE:kairos> --scenario ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml
           --domain ${_live_domain} --out ${CMAKE_CURRENT_BINARY_DIR}/live)
 set_tests_properties(record_foxglove_live PROPERTIES LABELS record TIMEOUT 180)
+
+# The same with DDS Security (Cyclone, encrypted): the run with --secure and
+# kairos-foxglove joining as the `monitor` identity (read every topic).
+kairos_reserve_domains(_live_secure_domain 1)
+set(_live_sec ${CMAKE_CURRENT_BINARY_DIR}/live_secure_pki)
+add_test(NAME record_foxglove_live_secure_init
+  COMMAND sh -c "rm -rf ${_live_sec}; $<TARGET_FILE:kairos> security init ${_live_sec} --agents 2")
+set_tests_properties(record_foxglove_live_secure_init PROPERTIES LABELS "record;security" FIXTURES_SETUP record_live_secure TIMEOUT 60)
+add_test(NAME record_foxglove_live_secure
+  COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/live.mjs --foxglove $<TARGET_FILE:kairos-foxglove>
+          --kairos $<TARGET_FILE:kairos> --scenario ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml
+          --domain ${_live_secure_domain} --secure ${_live_sec} --out ${CMAKE_CURRENT_BINARY_DIR}/live_secure)
+set_tests_properties(record_foxglove_live_secure PROPERTIES LABELS "record;security" FIXTURES_REQUIRED record_live_secure TIMEOUT 180)

@@ -1,4 +1,4 @@
-// node live.mjs --foxglove BIN --kairos BIN --scenario FILE --domain D --out DIR [--states N] [--dds V]
+// node live.mjs --foxglove BIN --kairos BIN --scenario FILE --domain D --out DIR [--states N] [--dds V] [--secure DIR]
 // The live view, checked with Foxglove's own client: starts kairos-foxglove
 // (any free port) on domain D, checks that a second one on the same port
 // exits 2 naming the port, connects a @foxglove/ws-protocol FoxgloveClient
@@ -40,11 +40,12 @@ const opt = { states: "500", dds: "cyclone" };
 for (let i = 2; i < process.argv.length; i += 2) opt[process.argv[i].replace(/^--/, "")] = process.argv[i + 1];
 for (const k of ["foxglove", "kairos", "scenario", "domain", "out"]) {
   if (!opt[k]) {
-    console.error("usage: node live.mjs --foxglove BIN --kairos BIN --scenario FILE --domain D --out DIR [--states N] [--dds V]");
+    console.error("usage: node live.mjs --foxglove BIN --kairos BIN --scenario FILE --domain D --out DIR [--states N] [--dds V] [--secure DIR]");
     process.exit(3);
   }
 }
 const wantStates = Number(opt.states);
+const secure = opt.secure ? ["--secure", opt.secure] : [];  // DDS Security for the run and the bridge
 
 const failures = [];
 const fail = (m) => failures.push(m);
@@ -94,7 +95,7 @@ let client;
 
 try {
   // The bridge, on a free port.
-  const fox = start(opt.foxglove, ["--domain", opt.domain, "--dds", opt.dds, "--port", "0", "--ready-file", portFile]);
+  const fox = start(opt.foxglove, ["--domain", opt.domain, "--dds", opt.dds, ...secure, "--port", "0", "--ready-file", portFile]);
   children.push(fox);
   await until(() => existsSync(portFile) && readFileSync(portFile, "utf8").trim() !== "" || exited(fox), 20000, "kairos-foxglove to listen");
   if (exited(fox)) throw new Fatal(`kairos-foxglove exited (${fox.code ?? fox.signal}) before listening`);
@@ -154,7 +155,7 @@ try {
 
   // The run.
   const runDir = path.join(opt.out, "run");
-  const run = start(opt.kairos, ["run", opt.scenario, "--mode", "realtime", "--no-plot", "--dds", opt.dds, "--domain", opt.domain, "--out", runDir]);
+  const run = start(opt.kairos, ["run", opt.scenario, "--mode", "realtime", "--no-plot", "--dds", opt.dds, ...secure, "--domain", opt.domain, "--out", runDir]);
   children.push(run);
 
   const states = new Map([[0, []], [1, []]]);  // vehicle -> decoded states
@@ -192,6 +193,8 @@ try {
   await until(() => channels.has("kairos/status") || exited(run), 30000, "kairos/status advertised");
   if (statesBefore() !== atSwarm) fail(`${statesBefore() - atSwarm} states arrived after the unsubscribe took effect`);
   if (swarm.n_total !== vehicles) fail(`kairos/swarm: n_total ${swarm.n_total} (want ${vehicles})`);
+  // FoxgloveView holds frames back while a known vehicle has no state yet (up to 0.5 s of sim time).
+  await until(() => tf || exited(run), 30000, "a FrameTransforms with vehicle_0");
   client.unsubscribe(subTf);
   if (!tf) fail("no FrameTransforms with vehicle_0 arrived");
   else {
