@@ -21,6 +21,7 @@
 #include "kairos/sweep/command_delay.hpp"
 #include "kairos/wire/wire.hpp"
 #include "kairos/world/world.hpp"
+#include "replan_inprocess.hpp"
 
 namespace kairos::launch {
 
@@ -84,6 +85,7 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
   ro.log_every = rs.log_every;
   ro.dt_s = s.dt_s;
   record::Recorder recorder(plans.vehicles, ro);
+  InprocessReplan replan(s, rs.agents, plans, recorder, o.out_dir);
   // run.mcap: the channels a DDS run carries, log and publish time = sim time.
   std::optional<mcap::KairosRecording> mcap_out;
   std::optional<mcap::FoxgloveView> view;  // the Foxglove channels beside the raw ones
@@ -113,6 +115,7 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
     }
     const double t = world.time_s();
     const auto& measured = world.measure();
+    replan.step(k, world, pilots);
     for (std::size_t i = 0; i < rs.agents; ++i) {
       commands[i] = pilots[i].update(t, s.dt_s, measured[i]);
       truth[i] = world.truth(i);

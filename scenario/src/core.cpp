@@ -63,6 +63,17 @@ plan::OrbitSpec parse_orbit(Section o) {
 
 double Core::t_b_s() const { return mission == MissionType::kCatch ? catch_mission.t_b_s : track_mission.t_b_s; }
 
+std::uint64_t Core::fix_every_steps() const {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / (target.fix_rate_hz * dt_s))));
+}
+
+std::uint64_t Core::replan_every_steps() const {
+  if (!(replan.rate_hz > 0.0)) return 0;
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / (replan.rate_hz * dt_s))));
+}
+
+bool Core::replans() const { return mission == MissionType::kCatch && (target.moving() || !faults.empty()); }
+
 namespace detail {
 
 std::string read_file(const std::string& path) {
@@ -114,6 +125,11 @@ void parse_document(const std::string& text, const std::string& name, Core& s,
     m.circle_rate_radps = c.number("rate_radps", m.circle_rate_radps);
     m.circle_capture_s = c.positive("capture_s", m.circle_capture_s);
     c.finish();
+    Section rp = mis.section("replan");
+    s.replan.rate_hz = rp.number("rate_hz", s.replan.rate_hz, 0.0, 1.0 / s.dt_s);
+    s.replan.freeze_s = rp.number("freeze_s", s.replan.freeze_s, 0.0, m.t_b_s - m.t0_s);
+    m.accel_max_mps2 = rp.positive("accel_max_mps2", m.accel_max_mps2);
+    rp.finish();
   } else {
     s.mission = MissionType::kTrack;
     plan::TrackMission& m = s.track_mission;
@@ -127,6 +143,46 @@ void parse_document(const std::string& text, const std::string& name, Core& s,
   mis.finish();
   if (s.t_b_s() > s.duration_s)
     throw ScenarioError(name + ": mission.t_b_s (" + std::to_string(s.t_b_s()) + ") is after sim.duration_s; raise duration_s");
+
+  if (top.has("target")) {
+    Section tg = top.section("target");
+    if (s.mission != MissionType::kCatch) tg.fail("motion", "a target moves only in a catch mission; remove the target section");
+    TargetSpec& t = s.target;
+    const std::string motion = tg.choice("motion", "still", {"still", "drift", "path"});
+    t.motion = motion == "drift" ? TargetSpec::Motion::kDrift
+               : motion == "path" ? TargetSpec::Motion::kPath
+                                  : TargetSpec::Motion::kStill;
+    t.velocity_w_mps = tg.vec3("velocity_w_mps", t.velocity_w_mps);
+    if (t.velocity_w_mps.norm() > 5.0) tg.fail("velocity_w_mps", "a balloon drifts at most 5 m/s; lower it");
+    t.gust_psd_m2ps3 = tg.number("gust_psd_m2ps3", t.gust_psd_m2ps3, 0.0, 1.0);
+    if (t.motion != TargetSpec::Motion::kDrift && (t.velocity_w_mps.norm() > 0 || t.gust_psd_m2ps3 > 0))
+      tg.fail("velocity_w_mps", "velocity and gusts apply to motion: drift only; set motion: drift or remove them");
+    t.seed = tg.integer("seed", s.seed, 0, ~0ull);
+    for (Section w : tg.list("path")) {
+      TargetSpec::Waypoint wp;
+      wp.t_s = w.number("t_s", 0.0, 0.0, s.duration_s);
+      wp.p_w = w.vec3("position_w_m", s.catch_mission.target_w);
+      if (!t.path.empty() && !(wp.t_s > t.path.back().t_s)) w.fail("t_s", "waypoint times must increase");
+      w.finish();
+      t.path.push_back(wp);
+    }
+    if ((t.motion == TargetSpec::Motion::kPath) != !t.path.empty())
+      tg.fail("path", "motion: path needs a path of waypoints (t_s, position_w_m) and only it has one");
+    Section fx = tg.section("measurement");
+    t.fix_stddev_m = fx.number("noise_m", t.fix_stddev_m, 0.0, 1.0);
+    t.fix_rate_hz = fx.number("rate_hz", t.fix_rate_hz, 0.1, 1.0 / s.dt_s);
+    fx.finish();
+    tg.finish();
+  }
+
+  for (Section f : top.list("faults")) {
+    Fault ft;
+    ft.vehicle = static_cast<std::uint32_t>(f.integer("vehicle", 0, 0, 99999));
+    ft.lost_at_s = f.number("lost_at_s", 0.0, 0.0, s.duration_s);
+    if (s.mission != MissionType::kCatch) f.fail("vehicle", "faults are re-planned in catch missions only; remove the faults section");
+    f.finish();
+    s.faults.push_back(ft);
+  }
 
   for (Section v : top.list("vehicles")) {
     InitialCondition ic;
@@ -224,6 +280,14 @@ std::vector<core::VehicleState> initial_states(const Core& s, std::size_t n, std
   return out;
 }
 
+std::vector<Fault> faults_for(const Core& s, std::size_t n) {
+  for (const Fault& f : s.faults)
+    if (f.vehicle >= n)
+      throw ScenarioError(s.path + ": faults: vehicle " + std::to_string(f.vehicle) + " does not exist in a run of " +
+                          std::to_string(n) + " vehicles; run more agents or lower the id");
+  return s.faults;
+}
+
 plan::PlanResult make_plans(const Core& s, const std::vector<core::VehicleState>& initial) {
   try {
     if (s.mission == MissionType::kCatch) {
@@ -235,6 +299,17 @@ plan::PlanResult make_plans(const Core& s, const std::vector<core::VehicleState>
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(s.path + ": mission: " + e.what());
   }
+}
+
+plan::ReplannerConfig replanner_config(const Core& s) {
+  plan::ReplannerConfig c;
+  c.mission = s.catch_mission;
+  c.estimator.accel_psd_m2ps3 = std::max(s.target.gust_psd_m2ps3, 1e-6);
+  c.estimator.fix_stddev_m = std::max(s.target.fix_stddev_m, 1e-4);
+  c.dt_s = s.dt_s;
+  c.every_steps = s.replan_every_steps();
+  c.freeze_s = s.replan.freeze_s;
+  return c;
 }
 
 std::uint64_t last_step(const Core& s) { return static_cast<std::uint64_t>(std::llround(s.duration_s / s.dt_s)); }

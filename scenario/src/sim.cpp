@@ -63,6 +63,19 @@ world::WorldConfig world_config(const SimScenario& s, const std::vector<core::Ve
   w.disturbance = s.disturbance;
   w.noise = s.noise;
   for (const auto& x : initial) w.vehicles.push_back(world::VehicleSetup{s.airframe, x});
+  if (s.mission == MissionType::kCatch && s.target.moving()) {
+    world::TargetConfig& t = w.target;
+    t.enabled = true;
+    t.start_w = s.catch_mission.target_w;
+    if (s.target.motion == TargetSpec::Motion::kDrift) {
+      t.velocity_w_mps = s.target.velocity_w_mps;
+      t.gust_psd_m2ps3 = s.target.gust_psd_m2ps3;
+    }
+    for (const auto& wp : s.target.path) t.path.push_back(world::TargetWaypoint{wp.t_s, wp.p_w});
+    t.fix_stddev_m = s.target.fix_stddev_m;
+    t.fix_every_steps = s.fix_every_steps();
+    t.seed = s.target.seed;
+  }
   return w;
 }
 

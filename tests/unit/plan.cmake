@@ -1,11 +1,11 @@
 # Planner (pure), trajectories, scenario files, run recording.
-foreach(t test_trajectory test_assignment test_mission test_replan)
+foreach(t test_trajectory test_assignment test_mission test_replan test_catch_replanner)
   add_executable(${t} ${CMAKE_CURRENT_LIST_DIR}/${t}.cpp)
   target_link_libraries(${t} PRIVATE kairos_plan GTest::gtest_main)
   kairos_warnings(${t})
   gtest_discover_tests(${t} PROPERTIES LABELS unit)
 endforeach()
-foreach(t test_scenario test_recorder)
+foreach(t test_scenario test_recorder test_scenario_target)
   add_executable(${t} ${CMAKE_CURRENT_LIST_DIR}/${t}.cpp)
   target_link_libraries(${t} PRIVATE kairos_scenario kairos_record GTest::gtest_main)
   target_compile_definitions(${t} PRIVATE KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

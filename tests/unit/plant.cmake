@@ -7,3 +7,8 @@ foreach(_kairos_plant_test test_quaternion test_dynamics test_sensor_noise)
   kairos_warnings(${_kairos_plant_test})
   gtest_discover_tests(${_kairos_plant_test} PROPERTIES LABELS unit)
 endforeach()
+# The sim's target (sim/world): drift, gusts, path, fixes.
+add_executable(test_target_motion ${CMAKE_CURRENT_LIST_DIR}/test_target_motion.cpp)
+target_link_libraries(test_target_motion PRIVATE GTest::gtest_main kairos_world)
+kairos_warnings(test_target_motion)
+gtest_discover_tests(test_target_motion PROPERTIES LABELS unit)

@@ -60,6 +60,20 @@ control::Reference Pilot::smooth_reference(double t, const core::VehicleState& m
   return r;
 }
 
+// replaced by h/replana: the held phases up to t_now stay and the new ones
+// follow, so the new first phase has a new index and the controller starts a
+// new TBG window (and S_d) at its start.
+bool Pilot::replan(double t_now, const core::VehicleState&, plan::VehiclePlan plan) {
+  if (plan.plan_id <= plan_.plan_id || plan.phases.empty()) return false;
+  std::vector<plan::Phase> phases;
+  for (const plan::Phase& ph : plan_.phases)
+    if (ph.t_start_s < t_now) phases.push_back(ph);
+  for (plan::Phase& ph : plan.phases) phases.push_back(ph);
+  plan.phases = std::move(phases);
+  plan_ = std::move(plan);
+  return true;
+}
+
 core::Command Pilot::update(double t, double dt, const core::VehicleState& measured) {
   control::Reference r = reference_at(plan_, t);
   if (controller_.type() == control::ControllerType::kLee) r = smooth_reference(t, measured, r);

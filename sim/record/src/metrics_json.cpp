@@ -60,6 +60,8 @@ void write_metrics_json(const std::string& path, const RunInfo& info, const RunM
   j["safety_distance_m"] = info.safety_distance_m;
   j["ring_radius_m"] = info.ring_radius_m;
   j["planned_min_separation_m"] = num(info.planned_min_separation_m);
+  j["plan_revisions"] = m.plan_revisions;
+  if (m.target_moving) j["target_estimate_error_m"] = num(m.target_estimate_error_m);
   j["success"] = info.success;
   j["failure"] = info.failure;
   j["exit_reason"] = to_string(info.exit_reason);
@@ -71,6 +73,10 @@ void write_metrics_json(const std::string& path, const RunInfo& info, const RunM
     o["arrival_error_m"] = num(v.arrival_error_m);
     o["arrival_ratio"] = v.initial_error_m > 0 ? num(v.arrival_error_m / v.initial_error_m) : nlohmann::json(nullptr);
     o["arrival_attitude_error_deg"] = num(v.arrival_attitude_error_deg);
+    if (m.target_moving) o["arrival_error_true_m"] = num(v.arrival_error_true_m);
+    o["plan_revisions"] = v.plan_revisions;
+    o["replan_latency_max_s"] = v.replan_latency_max_s;
+    o["removed"] = v.removed;
     o["rms_error_after_tb_m"] = v.rms_error_after_tb_m;
     o["max_error_after_tb_m"] = v.max_error_after_tb_m;
     o["thrust_min_n"] = num(v.thrust_min_n);

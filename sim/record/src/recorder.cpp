@@ -83,6 +83,20 @@ void Recorder::flush() {
   }
 }
 
+void Recorder::follow_target(const Eigen::Vector3d& planned_target_w) {
+  planned_target_.assign(plans_.size(), planned_target_w);
+  metrics_.target_moving = true;
+}
+
+void Recorder::revise(std::size_t i, plan::VehiclePlan plan, const Eigen::Vector3d& planned_target_w, double latency_s) {
+  VehicleMetrics& m = metrics_.vehicles[i];
+  ++m.plan_revisions;
+  m.replan_latency_max_s = std::max(m.replan_latency_max_s, latency_s);
+  metrics_.plan_revisions = std::max(metrics_.plan_revisions, plan.plan_id);
+  plans_[i] = std::move(plan);
+  if (!planned_target_.empty()) planned_target_[i] = planned_target_w;
+}
+
 void Recorder::update_separation(std::uint64_t k, const std::vector<core::VehicleState>& truth) {
   const std::size_t n = truth.size();
   if (n < 2) return;
@@ -126,6 +140,11 @@ void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& tr
     const double t_b = vp.phases.empty() ? 0.0 : vp.phases.front().t_tbg_end_s;
     if (k == static_cast<std::uint64_t>(std::llround(t_b / options_.dt_s))) {
       m.arrival_error_m = (x.p_w - vp.contact_w).norm();
+      if (!planned_target_.empty()) {
+        const Eigen::Vector3d offset = target_true_ - planned_target_[i];
+        m.arrival_error_true_m = (x.p_w - (vp.contact_w + offset)).norm();
+        if (!m.removed) metrics_.target_estimate_error_m = offset.norm();
+      }
       m.arrival_attitude_error_deg = core::attitude_angle(x.q_wb, core::quat_from_rpy(0.0, 0.0, vp.yaw_ref_rad)) * kRadToDeg;
     }
     if (t > vp.last_tbg_end_s()) {
@@ -176,7 +195,16 @@ void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& tr
       buffer_.back() = '\n';
     }
   }
-  update_separation(k, truth);
+  bool any_removed = false;
+  for (const VehicleMetrics& v : metrics_.vehicles) any_removed = any_removed || v.removed;
+  if (any_removed) {
+    present_.clear();
+    for (std::size_t i = 0; i < truth.size(); ++i)
+      if (!metrics_.vehicles[i].removed) present_.push_back(truth[i]);
+    update_separation(k, present_);
+  } else {
+    update_separation(k, truth);
+  }
   metrics_.steps = k + 1;
   metrics_.sim_s = t;
   if (buffer_.size() > (1u << 20)) flush();
@@ -199,6 +227,10 @@ bool meets(const RunMetrics& m, const SuccessCriteria& c, std::string* why) {
   };
   for (const VehicleMetrics& v : m.vehicles) {
     const std::string who = "vehicle " + std::to_string(v.id) + ": ";
+    if (v.removed) continue;
+    if (m.target_moving && !(v.arrival_error_true_m <= c.arrival_error_max_m))
+      return fail(who + "arrival error to the target's true contact point " + std::to_string(v.arrival_error_true_m) +
+                  " m above " + std::to_string(c.arrival_error_max_m));
     if (v.lost) return fail(who + "lost (" + v.lost_reason + ")");
     if (v.diverged) return fail(who + "diverged");
     if (!(v.arrival_error_m <= c.arrival_error_max_m))
@@ -210,7 +242,9 @@ bool meets(const RunMetrics& m, const SuccessCriteria& c, std::string* why) {
     if (v.full_flips < c.min_full_flips)
       return fail(who + std::to_string(v.full_flips) + " full flips, fewer than " + std::to_string(c.min_full_flips));
   }
-  if (m.vehicles.size() > 1 && !(m.min_separation_m >= c.safety_distance_m))
+  std::size_t judged = 0;
+  for (const VehicleMetrics& v : m.vehicles) judged += v.removed ? 0 : 1;
+  if (judged > 1 && !(m.min_separation_m >= c.safety_distance_m))
     return fail("min separation " + std::to_string(m.min_separation_m) + " m below the safety distance");
   if (why) why->clear();
   return true;

@@ -4,7 +4,7 @@
 
 namespace kairos::world {
 
-World::World(const WorldConfig& c) : dt_(c.dt_s) {
+World::World(const WorldConfig& c) : dt_(c.dt_s), target_(c.target, c.dt_s) {
   if (!(c.dt_s > 0.0)) throw std::invalid_argument("world: dt must be positive");
   bodies_.reserve(c.vehicles.size());
   sensors_.reserve(c.vehicles.size());
@@ -37,6 +37,7 @@ void World::step(const std::vector<core::Command>& commands) {
     }
     bodies_[i].step(applied_[i], t, dt_);
   }
+  target_.step(k_);
   ++k_;
 }
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "kairos/core/state.hpp"
+#include "kairos/plan/catch_replanner.hpp"
 #include "kairos/plan/mission.hpp"
 #include "kairos/record/recorder.hpp"
 
@@ -53,6 +54,39 @@ struct SpawnSpec {
 
 enum class MissionType { kCatch, kTrack };
 
+/// The catch's target motion (section `target`, catch missions only). The
+/// sim moves it (world/target.hpp) and publishes noisy fixes; the planner
+/// estimates it and re-plans (section mission.replan).
+struct TargetSpec {
+  enum class Motion { kStill, kDrift, kPath };
+  Motion motion = Motion::kStill;
+  Eigen::Vector3d velocity_w_mps = Eigen::Vector3d::Zero();  ///< drift: mean velocity [m/s]
+  double gust_psd_m2ps3 = 0.0;  ///< drift: velocity random walk, white acceleration PSD [m^2/s^3]
+  std::uint64_t seed = 1;       ///< gusts and fix noise
+  struct Waypoint {
+    double t_s = 0.0;
+    Eigen::Vector3d p_w = Eigen::Vector3d::Zero();
+  };
+  std::vector<Waypoint> path;   ///< path: times increasing
+  double fix_stddev_m = 0.0;    ///< measurement noise per axis [m]
+  double fix_rate_hz = 50.0;    ///< fixes per simulated second
+  bool moving() const { return motion != Motion::kStill; }
+};
+
+/// Re-planning of a running catch (section mission.replan): every
+/// 1/rate_hz from t0 until freeze_s before t_b, and on every team change.
+struct ReplanSpec {
+  double rate_hz = 0.0;   ///< 0: never on a timer (team changes still re-plan)
+  double freeze_s = 0.5;  ///< no timed re-plan within this of t_b [s]
+};
+
+/// A scripted fault (section `faults`): vehicle `vehicle` lost at lost_at_s
+/// (motors stopped, agent gone); the planner re-plans for the others.
+struct Fault {
+  std::uint32_t vehicle = 0;
+  double lost_at_s = 0.0;
+};
+
 /// The sections every view reads: sim, mission, vehicles, agents, spawn, success.
 struct Core {
   std::string name;        ///< file stem, e.g. "catch"
@@ -66,6 +100,9 @@ struct Core {
   // mission
   MissionType mission = MissionType::kCatch;
   plan::CatchMission catch_mission;
+  TargetSpec target;
+  ReplanSpec replan;
+  std::vector<Fault> faults;
   plan::TrackMission track_mission;
   std::vector<InitialCondition> vehicles;
   SpawnSpec spawn;
@@ -73,6 +110,11 @@ struct Core {
   record::SuccessCriteria success;
 
   double t_b_s() const;
+  /// Steps between two target fixes / two timed re-plans (0: no timed re-plan).
+  std::uint64_t fix_every_steps() const;
+  std::uint64_t replan_every_steps() const;
+  /// True when the planner keeps planning after t0 (moving target or faults).
+  bool replans() const;
 };
 
 /// Loads and validates the core sections of a scenario file. Throws ScenarioError.
@@ -84,8 +126,18 @@ Core parse_core(const std::string& yaml_text, const std::string& name);
 /// otherwise n drawn from the spawn annulus with the given seed.
 std::vector<core::VehicleState> initial_states(const Core& s, std::size_t n, std::uint64_t seed);
 
+/// The faults that apply to a run of n vehicles; throws ScenarioError when one
+/// names a vehicle >= n.
+std::vector<Fault> faults_for(const Core& s, std::size_t n);
+
 /// Plans for n vehicles starting from `initial` (catch: ring + CAPT assignment).
 plan::PlanResult make_plans(const Core& s, const std::vector<core::VehicleState>& initial);
+
+/// The running catch's planner configuration (the in-process runner and
+/// kairos-planner both build their CatchReplanner from this). The estimator
+/// assumes the scenario's own gust density and fix noise (floored: the filter
+/// needs both > 0).
+plan::ReplannerConfig replanner_config(const Core& s);
 
 /// Last step index of a run: duration / dt (every process computes it so).
 std::uint64_t last_step(const Core& s);

@@ -40,7 +40,6 @@ core::Command from_msg(const msg::Command& m);
 // --- plan ----------------------------------------------------------------
 /// Header fields of a Plan that the VehiclePlan itself does not carry.
 struct PlanHeader {
-  std::uint32_t plan_id = 1;
   std::uint32_t n_vehicles = 0;
   Eigen::Vector3d target_w = Eigen::Vector3d::Zero();  ///< the mission's meeting point (catch: the balloon)
 };

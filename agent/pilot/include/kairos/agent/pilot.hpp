@@ -30,6 +30,12 @@ class Pilot {
   /// The command answering the measured state of step k at t = k dt.
   core::Command update(double t, double dt, const core::VehicleState& measured);
 
+  /// A new plan revision at t_now: false (and ignored) when plan.plan_id is
+  /// not above the one held; else a new TBG phase from the current state.
+  // replaced by h/replana
+  bool replan(double t_now, const core::VehicleState& measured, plan::VehiclePlan plan);
+  std::uint32_t plan_id() const { return plan_.plan_id; }
+
   const plan::VehiclePlan& plan() const { return plan_; }
   const control::VehicleController& controller() const { return controller_; }
   /// The reference given to the controller by the last update().

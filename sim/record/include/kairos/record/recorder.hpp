@@ -31,6 +31,12 @@ struct VehicleMetrics {
   std::uint32_t id = 0;
   double initial_error_m = 0.0;          ///< |p(t0) - contact|
   double arrival_error_m = kUnlimited;   ///< |p(t_b) - contact| (true state)
+  /// Moving target: |p(t_b) - true contact|, the contact point moved with the
+  /// target from where the plan predicted it to where it truly is at t_b.
+  double arrival_error_true_m = kUnlimited;
+  std::uint32_t plan_revisions = 1;      ///< plan revisions flown (1: the first plan only)
+  double replan_latency_max_s = 0.0;     ///< planner input -> agent flying the revision, worst [s]
+  bool removed = false;                  ///< taken out by a scenario fault: not judged, not in the separation
   double arrival_attitude_error_deg = kUnlimited;  ///< angle to level attitude with yaw_ref at t_b
   double rms_error_after_tb_m = 0.0;     ///< after the last TBG window
   double max_error_after_tb_m = 0.0;
@@ -73,6 +79,9 @@ struct RunMetrics {
   double min_separation_t_s = 0.0;
   double sim_s = 0.0;
   std::uint64_t steps = 0;
+  bool target_moving = false;            ///< a moving target was tracked (the fields below are set)
+  double target_estimate_error_m = kUnlimited;  ///< |predicted - true target| at t_b, last revision
+  std::uint32_t plan_revisions = 1;      ///< revisions the planner made
   std::optional<TransportMetrics> transport;  ///< set by the distributed sim
 };
 
@@ -93,6 +102,18 @@ class Recorder {
   /// reported, and the command the controllers answered with.
   void record(std::uint64_t k, const std::vector<core::VehicleState>& truth,
               const std::vector<core::VehicleState>& measured, const std::vector<core::Command>& commands);
+  /// A moving target: from now on the arrival is also judged against the
+  /// target's true position (target_at), the plans' contact points having
+  /// been made around planned_target_w.
+  void follow_target(const Eigen::Vector3d& planned_target_w);
+  /// The target's true position at step k (call before record(k)).
+  void target_at(const Eigen::Vector3d& true_w) { target_true_ = true_w; }
+  /// Vehicle i flies a new revision (made around planned_target_w), switched
+  /// to latency_s after the planner's input.
+  void revise(std::size_t i, plan::VehiclePlan plan, const Eigen::Vector3d& planned_target_w, double latency_s);
+  /// Vehicle i is taken out of the mission (a scenario fault).
+  void remove(std::size_t i) { metrics_.vehicles[i].removed = true; }
+
   /// Flushes the CSV (call on shutdown paths too: no produced data is lost).
   void flush();
 
@@ -117,6 +138,9 @@ class Recorder {
   void update_separation(std::uint64_t k, const std::vector<core::VehicleState>& truth);
 
   std::vector<plan::VehiclePlan> plans_;
+  std::vector<Eigen::Vector3d> planned_target_;  ///< per vehicle (empty: no moving target)
+  Eigen::Vector3d target_true_ = Eigen::Vector3d::Zero();
+  std::vector<core::VehicleState> present_;      ///< scratch: the states judged for separation
   RecorderOptions options_;
   std::FILE* csv_ = nullptr;
   std::string buffer_;

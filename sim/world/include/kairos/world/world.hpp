@@ -10,6 +10,7 @@
 #include "kairos/core/state.hpp"
 #include "kairos/dynamics/airframe.hpp"
 #include "kairos/dynamics/sensor_noise.hpp"
+#include "kairos/world/target.hpp"
 
 namespace kairos::world {
 
@@ -24,6 +25,7 @@ struct WorldConfig {
   dynamics::DisturbanceParams disturbance;
   dynamics::NoiseParams noise;
   std::vector<VehicleSetup> vehicles;
+  TargetConfig target;  ///< the catch's balloon (disabled: none)
 };
 
 /// Per-vehicle counters of commands the world refused or replaced.
@@ -54,6 +56,11 @@ class World {
   /// motors are stopped gets zero thrust and torque.
   void step(const std::vector<core::Command>& commands);
 
+  /// The target (true position at step k) and its fix of step k, if k is a
+  /// fix step (noise drawn once per fix step: call once per step).
+  const Target& target() const { return target_; }
+  std::optional<Eigen::Vector3d> measure_target() { return target_.fix(k_); }
+
   void stop_motors(std::size_t i) { motors_stopped_[i] = 1; }
   bool motors_stopped(std::size_t i) const { return motors_stopped_[i] != 0; }
   const CommandCounters& counters(std::size_t i) const { return counters_[i]; }
@@ -69,6 +76,7 @@ class World {
   std::vector<core::Command> applied_;
   std::vector<char> motors_stopped_;
   std::vector<CommandCounters> counters_;
+  Target target_;
 };
 
 }  // namespace kairos::world

@@ -1,0 +1,76 @@
+#include "replan_inprocess.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace kairos::launch {
+
+InprocessReplan::InprocessReplan(const scenario::Scenario& s, std::size_t n, const plan::PlanResult& initial,
+                                 record::Recorder& recorder, const std::string& out_dir)
+    : recorder_(recorder) {
+  if (!s.replans()) return;
+  planner_.emplace(scenario::replanner_config(s), n);
+  for (const scenario::Fault& f : scenario::faults_for(s, n))
+    faults_.emplace_back(static_cast<std::uint64_t>(std::llround(f.lost_at_s / s.dt_s)), f.vehicle);
+  if (s.target.moving()) recorder_.follow_target(s.catch_mission.target_w);
+  positions_.resize(n);
+  if (out_dir.empty()) return;
+  target_csv_ = std::fopen((out_dir + "/target.csv").c_str(), "w");
+  revisions_csv_ = std::fopen((out_dir + "/revisions.csv").c_str(), "w");
+  if (!target_csv_ || !revisions_csv_) throw std::runtime_error("cannot write target.csv / revisions.csv in " + out_dir);
+  std::fputs("step,t_s,true_x,true_y,true_z,fix_x,fix_y,fix_z,est_x,est_y,est_z\n", target_csv_);
+  std::fputs("step,t_s,plan_id,vehicle,contact_x,contact_y,contact_z,target_x,target_y,target_z,late\n", revisions_csv_);
+  for (const plan::VehiclePlan& vp : initial.vehicles)
+    std::fprintf(revisions_csv_, "0,0,%u,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,0\n", vp.plan_id, vp.vehicle_id, vp.contact_w.x(),
+                 vp.contact_w.y(), vp.contact_w.z(), s.catch_mission.target_w.x(), s.catch_mission.target_w.y(),
+                 s.catch_mission.target_w.z());
+}
+
+InprocessReplan::~InprocessReplan() {
+  if (target_csv_) std::fclose(target_csv_);
+  if (revisions_csv_) std::fclose(revisions_csv_);
+}
+
+void InprocessReplan::step(std::uint64_t k, world::World& world, std::vector<agent::Pilot>& pilots) {
+  if (!planner_) return;
+  const double t = world.time_s();
+  for (const auto& [at, id] : faults_)
+    if (at == k) {
+      world.stop_motors(id);
+      recorder_.remove(id);
+      planner_->remove(id);
+    }
+  const Eigen::Vector3d& truth_target = world.target().position();
+  recorder_.target_at(truth_target);
+  if (const auto z = world.measure_target()) {
+    planner_->on_fix(t, *z);
+    if (target_csv_) {
+      const Eigen::Vector3d e = planner_->estimator().position_at(t);
+      std::fprintf(target_csv_, "%llu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", static_cast<unsigned long long>(k),
+                   t, truth_target.x(), truth_target.y(), truth_target.z(), z->x(), z->y(), z->z(), e.x(), e.y(), e.z());
+    }
+  }
+  if (!planner_->due(k)) return;
+  for (std::size_t i = 0; i < positions_.size(); ++i) positions_[i] = world.truth(i).p_w;
+  const plan::Revision rev = planner_->replan(k, positions_);
+  const auto& measured = world.measured();
+  for (const plan::VehiclePlan& vp : rev.plans) {
+    const std::uint32_t id = vp.vehicle_id;
+    if (revisions_csv_) {
+      const bool late = std::find(rev.late_ids.begin(), rev.late_ids.end(), id) != rev.late_ids.end();
+      std::fprintf(revisions_csv_, "%llu,%.9g,%u,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", static_cast<unsigned long long>(k), t,
+                   vp.plan_id, id, vp.contact_w.x(), vp.contact_w.y(), vp.contact_w.z(), rev.target_w.x(), rev.target_w.y(),
+                   rev.target_w.z(), late ? 1 : 0);
+    }
+    recorder_.revise(id, vp, rev.target_w, 0.0);
+    pilots[id].replan(t, measured[id], vp);
+  }
+  for (std::uint32_t id : rev.late_ids)
+    std::fprintf(stderr, "kairos: plan %u: vehicle %u cannot reach its contact point by t_b; it meets later\n", rev.plan_id, id);
+  if (!rev.separation_ok)
+    std::fprintf(stderr, "kairos: plan %u: planned separation %.3f m below the safety distance\n", rev.plan_id,
+                 rev.planned_min_separation_m);
+}
+
+}  // namespace kairos::launch
