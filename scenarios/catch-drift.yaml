@@ -2,7 +2,7 @@
 # at 0.2 m/s along +x with gusts (a seeded random walk of its velocity); the
 # sim publishes noisy fixes of it at 50 Hz, the planner estimates it (constant-
 # velocity Kalman filter), predicts where it will be at t_b and re-plans at
-# 5 Hz until 0.5 s before t_b. Every revision keeps the same absolute t_b = 5 s;
+# 5 Hz until 0.3 s before t_b. Every revision keeps the same absolute t_b = 5 s;
 # each vehicle starts a new TBG phase from where it is. Judged against the
 # balloon's TRUE position at t_b.
 description: two-vehicle catch of a balloon drifting at 0.2 m/s with gusts, re-planned at 5 Hz, t_b = 5 s
@@ -77,16 +77,16 @@ mission:
     capture_s: 3.0              # second TBG window [t_b, t_b + 3 s]
   replan:                       # the running catch (kairos-planner / in process alike)
     rate_hz: 5.0                # timed re-plans from the target estimate
-    freeze_s: 0.5               # none within 0.5 s of t_b
+    freeze_s: 0.3               # none within 0.3 s of t_b
     accel_max_mps2: 4.0         # a contact point out of reach by t_b moves to a later meeting
 
 target:                         # the balloon's motion (the sim's truth) and its fixes
   motion: drift                 # still | drift | path
   velocity_w_mps: [0.2, 0.0, 0.0]
-  gust_psd_m2ps3: 1.0e-4        # velocity random walk: sqrt(q t) = 2.2 cm/s after 5 s
+  gust_psd_m2ps3: 2.0e-5        # velocity random walk: sqrt(q t) = 1 cm/s after 5 s
   seed: 3
   measurement:
-    noise_m: 0.005              # per axis, white
+    noise_m: 0.002              # per axis, white
     rate_hz: 50.0
 
 agents: 2

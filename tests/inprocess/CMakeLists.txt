@@ -26,3 +26,12 @@ target_compile_definitions(test_controllers PRIVATE KAIROS_BIN="$<TARGET_FILE:ka
 add_dependencies(test_controllers kairos)
 kairos_warnings(test_controllers)
 gtest_discover_tests(test_controllers PROPERTIES LABELS "inprocess" TIMEOUT 300)
+# The running catch (issue #16): drifting balloon and a lost vehicle, re-planned in process.
+add_executable(test_replan_runs test_replan_runs.cpp)
+target_link_libraries(test_replan_runs PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_replan_runs PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_replan_runs PRIVATE KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(test_replan_runs kairos)
+kairos_warnings(test_replan_runs)
+gtest_discover_tests(test_replan_runs PROPERTIES LABELS "inprocess" TIMEOUT 300)

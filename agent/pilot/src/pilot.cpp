@@ -60,16 +60,15 @@ control::Reference Pilot::smooth_reference(double t, const core::VehicleState& m
   return r;
 }
 
-// replaced by h/replana: the held phases up to t_now stay and the new ones
-// follow, so the new first phase has a new index and the controller starts a
-// new TBG window (and S_d) at its start.
+// replaced by h/replana: the new plan's phases replace the held ones; when
+// the held first phase is the active one and the new first phase ends at the
+// same t_b, the new one keeps its start (the same TBG window and phase index,
+// so the controller tracks the moved point without restarting its TBG).
 bool Pilot::replan(double t_now, const core::VehicleState&, plan::VehiclePlan plan) {
   if (plan.plan_id <= plan_.plan_id || plan.phases.empty()) return false;
-  std::vector<plan::Phase> phases;
-  for (const plan::Phase& ph : plan_.phases)
-    if (ph.t_start_s < t_now) phases.push_back(ph);
-  for (plan::Phase& ph : plan.phases) phases.push_back(ph);
-  plan.phases = std::move(phases);
+  if (!plan_.phases.empty() && plan_.active_phase(t_now) == 0 &&
+      plan.phases.front().t_tbg_end_s == plan_.phases.front().t_tbg_end_s)
+    plan.phases.front().t_start_s = plan_.phases.front().t_start_s;
   plan_ = std::move(plan);
   return true;
 }

@@ -21,6 +21,7 @@ void CatchReplanner::add(std::uint32_t id) {
   if (id < present_.size() && !present_[id]) {
     present_[id] = 1;
     team_changed_ = true;
+    joined_ = true;
   }
 }
 
@@ -41,7 +42,9 @@ Revision CatchReplanner::replan(std::uint64_t k, const std::vector<Eigen::Vector
   CatchReplan at;
   at.t_now_s = static_cast<double>(k) * config_.dt_s;
   at.target_w = predicted_target();
-  at.move_infeasible = true;
+  // Only a joiner's revision may move a meeting: the team already flying was
+  // planned for t_b and a timed or loss revision keeps it for everyone.
+  at.move_infeasible = joined_;
   for (std::uint32_t id = 0; id < present_.size(); ++id)
     if (present_[id]) {
       at.ids.push_back(id);
@@ -52,6 +55,7 @@ Revision CatchReplanner::replan(std::uint64_t k, const std::vector<Eigen::Vector
   // only moves the points (replan_catch starts each phase at t_now).
   CatchReplanResult r = replan_catch(config_.mission, at);
   team_changed_ = false;
+  joined_ = false;
   ++plan_id_;
   Revision rev;
   rev.plan_id = plan_id_;

@@ -45,7 +45,9 @@ class CatchReplanner {
   /// A target fix z_w taken at time t.
   void on_fix(double t, const Eigen::Vector3d& z_w) { estimator_.update(t, z_w); }
   /// Vehicle `id` is gone (lost) / is (back) in the team. Either makes the
-  /// next due() true. Ids >= the vehicle count are ignored.
+  /// next due() true. Ids >= the vehicle count are ignored. Only the revision
+  /// after a join moves a meeting that cannot be made by t_b to a later time
+  /// (late_ids); timed and loss revisions keep t_b for everyone.
   void remove(std::uint32_t id);
   void add(std::uint32_t id);
 
@@ -68,6 +70,7 @@ class CatchReplanner {
   TargetEstimator estimator_;
   std::vector<char> present_;
   bool team_changed_ = false;
+  bool joined_ = false;  ///< a vehicle joined since the last revision
   std::uint32_t plan_id_ = 1;
 };
 
