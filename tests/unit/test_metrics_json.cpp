@@ -85,12 +85,12 @@ record::RunMetrics metrics_sample() {
 const std::set<std::string> kRunKeys = {
     "scenario", "seed", "agents", "mode", "dds", "sim_s", "steps", "wall_s", "realtime_factor", "t_b_s",
     "min_separation_m", "min_separation_t_s", "safety_distance_m", "ring_radius_m", "planned_min_separation_m",
-    "success", "failure", "exit_reason", "vehicles"};
+    "plan_revisions", "success", "failure", "exit_reason", "vehicles"};
 const std::set<std::string> kVehicleKeys = {
     "id", "initial_error_m", "arrival_error_m", "arrival_ratio", "arrival_attitude_error_deg",
     "rms_error_after_tb_m", "max_error_after_tb_m", "thrust_min_n", "thrust_max_n", "max_tilt_deg", "full_flips",
     "takeoff_drop_m", "diverged", "late_commands", "missing_commands", "rejected_commands", "foreign_commands", "lost", "lost_reason",
-    "lost_at_s"};
+    "lost_at_s", "plan_revisions", "replan_latency_max_s", "removed"};
 
 std::set<std::string> keys(const nlohmann::json& o) {
   std::set<std::string> k;
@@ -276,4 +276,28 @@ TEST(MetricsJson, TransportFiguresAppearOnlyForTheirModeWithTheirValues) {
   EXPECT_EQ(rt["vehicles"][0]["command_age_p99_steps"].get<double>(), 2.0);
   EXPECT_EQ(rt["vehicles"][1]["command_age_max_steps"].get<double>(), 8.0);
   EXPECT_EQ(rt["command_age_histogram"], (nlohmann::json{{"0", 900}, {"1", 80}, {"63", 2}}));
+}
+
+// A running catch (issue #16): its figures, and the true-contact ones only
+// when a moving target was tracked.
+TEST(MetricsJson, RunningCatchFiguresAppearWithTheirValues) {
+  record::RunMetrics m = metrics_sample();
+  m.plan_revisions = 24;
+  m.vehicles[0].plan_revisions = 24;
+  m.vehicles[0].replan_latency_max_s = 0.004;
+  m.vehicles[1].removed = true;
+  const auto still = write_and_read(info_sample(), m, "replan-still");
+  EXPECT_EQ(keys(still["vehicles"][0]), kVehicleKeys);
+  EXPECT_EQ(still["plan_revisions"], 24);
+  EXPECT_EQ(still["vehicles"][0]["plan_revisions"], 24);
+  EXPECT_EQ(still["vehicles"][0]["replan_latency_max_s"].get<double>(), 0.004);
+  EXPECT_EQ(still["vehicles"][1]["removed"], true);
+  EXPECT_EQ(still["vehicles"][0]["removed"], false);
+  m.target_moving = true;
+  m.target_estimate_error_m = 5.3e-4;
+  m.vehicles[0].arrival_error_true_m = 1.6e-3;
+  const auto moving = write_and_read(info_sample(), m, "replan-moving");
+  EXPECT_EQ(moving["target_estimate_error_m"].get<double>(), 5.3e-4);
+  EXPECT_EQ(moving["vehicles"][0]["arrival_error_true_m"].get<double>(), 1.6e-3);
+  EXPECT_TRUE(moving["vehicles"][1]["arrival_error_true_m"].is_null());  // never reached t_b: unlimited
 }
