@@ -60,6 +60,19 @@ control::Reference Pilot::smooth_reference(double t, const core::VehicleState& m
   return r;
 }
 
+// replaced by h/replana: the new plan's phases replace the held ones; when
+// the held first phase is the active one and the new first phase ends at the
+// same t_b, the new one keeps its start (the same TBG window and phase index,
+// so the controller tracks the moved point without restarting its TBG).
+bool Pilot::replan(double t_now, const core::VehicleState&, plan::VehiclePlan plan) {
+  if (plan.plan_id <= plan_.plan_id || plan.phases.empty()) return false;
+  if (!plan_.phases.empty() && plan_.active_phase(t_now) == 0 &&
+      plan.phases.front().t_tbg_end_s == plan_.phases.front().t_tbg_end_s)
+    plan.phases.front().t_start_s = plan_.phases.front().t_start_s;
+  plan_ = std::move(plan);
+  return true;
+}
+
 core::Command Pilot::update(double t, double dt, const core::VehicleState& measured) {
   control::Reference r = reference_at(plan_, t);
   if (controller_.type() == control::ControllerType::kLee) r = smooth_reference(t, measured, r);
