@@ -11,24 +11,70 @@
 //            measured state at the first step) onto the phase's orbit,
 //            joining it at the window's end (t_b for the catch's contact
 //            point), with acceleration and jerk for the feed-forward.
+//
+// Re-planning (replan()): a newer plan revision is adopted at t_now without a
+// jump. The reference becomes a minimum-jerk transition from the reference's
+// own position, velocity and acceleration at t_now onto the new plan's orbit,
+// joining it at the same absolute t_b (the end of that phase's TBG window),
+// for both controllers. For a hold orbit (the catch's contact point) the
+// transition is p_new + (p_old - p_new)(1 - chi(t)) with chi the TBG's quintic
+// over [t_now, t_b] (tbg.hpp, (62)-(63)): a new TBG window whose time scale is
+// the shrunk t_b - t_now. The SMC's position TBG gain rho(t) (63) of the window
+// being flown is kept (the same t_b), so the error xi_e = xi - xi_d and its
+// rate, hence S (48), S_d (49), S_q (47), sigma (46), S_r (50) and u (51), are
+// continuous at the switch; Lee's e_x, e_v, a_d and so F_d are continuous.
+// See docs/controllers.md, "Re-planning".
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 #include "kairos/control/vehicle_controller.hpp"
 #include "kairos/core/state.hpp"
+#include "kairos/plan/mission.hpp"
 #include "kairos/plan/trajectory.hpp"
 
 namespace kairos::agent {
 
+/// The shortest transition a re-plan starts: when the new plan's window ends
+/// sooner, the transition is stretched to this length (the arrival is late
+/// by the difference instead of demanding more than the airframe gives).
+struct ReplanLimits {
+  /// Largest reference acceleration of the transition [m/s^2], > 0: the
+  /// window needs at least plan::min_tbg_window_s(offset, accel_max_mps2).
+  /// Default: the planner's (plan::CatchMission::accel_max_mps2), which has
+  /// already moved a meeting the vehicle cannot make (plan::replan_catch).
+  double accel_max_mps2 = plan::CatchMission{}.accel_max_mps2;
+  /// Floor of the window [s], > 0: 100 steps at 1 kHz, so that a
+  /// millimetre correction does not become a one-step reference kick.
+  double min_window_s = 0.1;
+};
+
 class Pilot {
  public:
-  Pilot(const control::ControllerConfig& config, plan::VehiclePlan plan);
+  Pilot(const control::ControllerConfig& config, plan::VehiclePlan plan, ReplanLimits limits = {});
   /// The SMC + TBG with these parameters.
-  Pilot(const control::ControllerParams& smc, plan::VehiclePlan plan);
+  Pilot(const control::ControllerParams& smc, plan::VehiclePlan plan, ReplanLimits limits = {});
 
   /// The command answering the measured state of step k at t = k dt.
   core::Command update(double t, double dt, const core::VehicleState& measured);
+
+  /// Adopts a newer plan revision at t_now (before the update() of that
+  /// step). Returns false and changes nothing when plan.plan_id <= plan_id().
+  /// The phase of `plan` active at t_now is flown from t_now along a
+  /// transition from the current reference (before the first update(): from
+  /// the measured state, at rest in acceleration) onto its orbit, joining at
+  /// its t_tbg_end_s, or at t_now + the window ReplanLimits asks for when
+  /// that comes later (then also when t_now >= t_tbg_end_s, e.g. a circle
+  /// re-centred after its window: it is joined that long after t_now). A
+  /// later phase of `plan` starts at its own t_start_s as usual. Throws
+  /// std::invalid_argument for a plan without phases or for another vehicle.
+  bool replan(double t_now, const core::VehicleState& measured, plan::VehiclePlan plan);
+
+  /// Revision of the plan flown (plan::VehiclePlan::plan_id).
+  std::uint32_t plan_id() const { return plan_.plan_id; }
+  /// Sim time [s] the plan flown was adopted by replan(); -1 for the first plan.
+  double switched_t_s() const { return switched_t_s_; }
 
   const plan::VehiclePlan& plan() const { return plan_; }
   const control::VehicleController& controller() const { return controller_; }
@@ -36,19 +82,26 @@ class Pilot {
   const control::Reference& last_reference() const { return last_ref_; }
 
   /// The plan's reference at time t: the active phase's orbit and TBG window
-  /// (what the SMC tracks; the metrics use it too).
+  /// (what the SMC tracks when no revision was adopted; the metrics use it too).
   static control::Reference reference_at(const plan::VehiclePlan& plan, double t);
 
  private:
-  control::Reference smooth_reference(double t, const core::VehicleState& measured, control::Reference r);
+  // The reference path at t: the flown phase's orbit plus the transition.
+  plan::RefSample path(double t) const;
 
   control::VehicleController controller_;
   plan::VehiclePlan plan_;
+  ReplanLimits limits_;
   control::Reference last_ref_;
-  // Lee's path: the transition of the active phase (and which phase it is).
-  bool has_transition_ = false;
-  std::size_t transition_phase_ = 0;
-  plan::Transition transition_;
+  bool started_ = false;    // update() has run
+  std::size_t phase_ = 0;   // index in plan_ of the phase flown
+  // Reference::phase given to the controller: counts phase changes (a new
+  // position TBG window), not revisions (which keep the window flown).
+  std::uint32_t segment_ = 0;
+  double gain_t0_s_ = 0.0, gain_tb_s_ = 0.0;  // the position TBG window flown
+  bool has_transition_ = false;  // Lee: always; SMC: after a revision until the phase changes
+  plan::Transition transition_;  // onto plan_.phases[phase_].orbit
+  double switched_t_s_ = -1.0;
 };
 
 }  // namespace kairos::agent

@@ -85,6 +85,7 @@ struct Phase {
 /// Everything one vehicle needs to fly its share of a mission.
 struct VehiclePlan {
   std::uint32_t vehicle_id = 0;
+  std::uint32_t plan_id = 1;  ///< plan revision (wire Plan.plan_id), unitless: a higher one supersedes a lower
   Eigen::Vector3d contact_w = Eigen::Vector3d::Zero();  ///< where it must be at t_b [m]
   double yaw_ref_rad = 0.0;                              ///< heading reference
   std::vector<Phase> phases;                             ///< in time order, at least one
