@@ -49,7 +49,7 @@ bool same_swarm_vehicle(const msg::SwarmVehicle& a, const msg::SwarmVehicle& b) 
          same(a.q_wb, b.q_wb) && same(a.omega_b, b.omega_b);
 }
 bool same_plan(const plan::VehiclePlan& a, const plan::VehiclePlan& b) {
-  if (a.phases.size() != b.phases.size() || a.vehicle_id != b.vehicle_id ||
+  if (a.phases.size() != b.phases.size() || a.vehicle_id != b.vehicle_id || a.plan_id != b.plan_id ||
       std::memcmp(a.contact_w.data(), b.contact_w.data(), sizeof(double) * 3) != 0 || !same(a.yaw_ref_rad, b.yaw_ref_rad))
     return false;
   for (std::size_t i = 0; i < a.phases.size(); ++i)
@@ -105,7 +105,7 @@ void plan_to_msg(fuzz::Input& in) {
   const std::size_t n = in.byte() % (2 * msg::Plan::kMaxPhases + 1);
   for (std::size_t i = 0; i < n; ++i) p.phases.push_back(wire::from_msg(in.raw<msg::Phase>()));
   wire::PlanHeader h;
-  h.plan_id = in.raw<std::uint32_t>();
+  p.plan_id = in.raw<std::uint32_t>();
   h.n_vehicles = in.raw<std::uint32_t>();
   h.target_w = {in.real(), in.real(), in.real()};
   msg::Plan m;
@@ -118,7 +118,7 @@ void plan_to_msg(fuzz::Input& in) {
   expect(n <= msg::Plan::kMaxPhases, "a plan of more than kMaxPhases phases put on the wire");
   expect(same_plan(wire::from_msg(m), p), "plan -> msg -> plan changed a bit");
   const wire::PlanHeader hb = wire::header_of(m);
-  expect(hb.plan_id == h.plan_id && hb.n_vehicles == h.n_vehicles &&
+  expect(hb.n_vehicles == h.n_vehicles &&
              std::memcmp(hb.target_w.data(), h.target_w.data(), sizeof(double) * 3) == 0,
          "plan header changed");
 }

@@ -56,7 +56,8 @@ json to_json(const msg::AgentStatus& m) {
   // char note[64] compared as the whole 64-byte array of character codes.
   std::vector<int> note(m.note.begin(), m.note.end());
   return {{"id", m.id}, {"phase", m.phase}, {"step", u64(m.step)}, {"health_flags", m.health_flags},
-          {"note", note}};
+          {"note", note}, {"plan_id", m.plan_id}, {"plan_switch_t_s", m.plan_switch_t_s},
+          {"plan_switch_ns", s64(m.plan_switch_ns)}};
 }
 
 constexpr double kPi = 3.14159265358979323846;
@@ -166,6 +167,9 @@ void write_file(const std::string& path, Compression comp, json& expected) {
         st.step = static_cast<std::uint64_t>(k);
         st.health_flags = k == 100 ? 0x80000001u : 0u;
         st.set_note("flying step " + std::to_string(k) + " vehicle " + std::to_string(i));
+        st.plan_id = k < 200 ? 1u : 2u;
+        st.plan_switch_t_s = k < 200 ? -1.0 : 0.2 + 1e-3 * i;
+        st.plan_switch_ns = k < 200 ? 0 : static_cast<std::int64_t>(kT0Ns + 200 * kDtNs);
         s.emit(ch_status, "kairos/status", status_seq++, log + 400'000, log + 399'000, st);
       }
     }

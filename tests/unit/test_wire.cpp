@@ -128,7 +128,7 @@ TEST(Wire, PlanRoundTripKeepsEveryField) {
     p.phases.push_back(ph);
   }
   wire::PlanHeader h;
-  h.plan_id = 9;
+  p.plan_id = 9;
   h.n_vehicles = 12;
   h.target_w = Eigen::Vector3d(1, 1, 1);
   const msg::Plan m = wire::to_msg(p, h);
@@ -139,6 +139,7 @@ TEST(Wire, PlanRoundTripKeepsEveryField) {
   EXPECT_EQ(m.t_b_s, 2.5);  // end of the first TBG window
   const plan::VehiclePlan b = wire::from_msg(m);
   EXPECT_EQ(b.vehicle_id, p.vehicle_id);
+  EXPECT_EQ(b.plan_id, 9u);
   EXPECT_TRUE(same_vec(b.contact_w, p.contact_w));
   EXPECT_TRUE(same_bits(b.yaw_ref_rad, p.yaw_ref_rad));
   ASSERT_EQ(b.phases.size(), p.phases.size());
@@ -208,11 +209,11 @@ TEST(Wire, PlansFromSwarmStatesEqualInProcessPlans) {
       const auto b = scenario::make_plans(s, received);
       ASSERT_EQ(a.vehicles.size(), b.vehicles.size());
       for (std::size_t i = 0; i < n; ++i) {
-        const msg::Plan ma = wire::to_msg(a.vehicles[i], wire::PlanHeader{1, static_cast<std::uint32_t>(n), Eigen::Vector3d::Zero()});
-        const msg::Plan mb = wire::to_msg(b.vehicles[i], wire::PlanHeader{1, static_cast<std::uint32_t>(n), Eigen::Vector3d::Zero()});
+        const msg::Plan ma = wire::to_msg(a.vehicles[i], wire::PlanHeader{static_cast<std::uint32_t>(n), Eigen::Vector3d::Zero()});
+        const msg::Plan mb = wire::to_msg(b.vehicles[i], wire::PlanHeader{static_cast<std::uint32_t>(n), Eigen::Vector3d::Zero()});
         EXPECT_TRUE(ma == mb) << name << " vehicle " << i;
         const plan::VehiclePlan back = wire::from_msg(mb);
-        EXPECT_TRUE(wire::to_msg(back, wire::PlanHeader{1, static_cast<std::uint32_t>(n), Eigen::Vector3d::Zero()}) == ma);
+        EXPECT_TRUE(wire::to_msg(back, wire::PlanHeader{static_cast<std::uint32_t>(n), Eigen::Vector3d::Zero()}) == ma);
       }
     }
   }

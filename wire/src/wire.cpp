@@ -140,7 +140,7 @@ msg::Plan to_msg(const plan::VehiclePlan& p, const PlanHeader& h) {
   msg::Plan m;
   msg::for_each_field(m, Designated{
                              [&](F<&PL::vehicle_id>, auto& v) { v = p.vehicle_id; },
-                             [&](F<&PL::plan_id>, auto& v) { v = h.plan_id; },
+                             [&](F<&PL::plan_id>, auto& v) { v = p.plan_id; },
                              [&](F<&PL::n_vehicles>, auto& v) { v = h.n_vehicles; },
                              [&](F<&PL::target_w>, auto& v) { put3(v, h.target_w); },
                              [&](F<&PL::t_b_s>, auto& v) { v = p.phases.empty() ? 0.0 : p.phases.front().t_tbg_end_s; },
@@ -163,7 +163,7 @@ std::pair<plan::VehiclePlan, PlanHeader> unpack(const msg::Plan& m) {
   PlanHeader h;
   msg::for_each_field(m, Designated{
                              [&](F<&PL::vehicle_id>, const auto& v) { p.vehicle_id = v; },
-                             [&](F<&PL::plan_id>, const auto& v) { h.plan_id = v; },
+                             [&](F<&PL::plan_id>, const auto& v) { p.plan_id = v; },
                              [&](F<&PL::n_vehicles>, const auto& v) { h.n_vehicles = v; },
                              [&](F<&PL::target_w>, const auto& v) { h.target_w = get3(v); },
                              // Derived on the sending side from phases[0].t_tbg_end_s.

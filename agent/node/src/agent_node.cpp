@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
+#include <utility>
 
 #include "kairos/dds/topics.hpp"
 #include "kairos/node/common.hpp"
@@ -65,6 +67,9 @@ void AgentNode::publish_status(std::uint8_t phase, const std::string& note) {
   st.phase = phase;
   st.step = last_step_;
   st.set_note(note);
+  st.plan_id = pilot_ ? pilot_->plan_id() : 0;
+  st.plan_switch_t_s = switch_t_s_;
+  st.plan_switch_ns = switch_ns_;
   status_w_.write(st);
   last_assert_ns_ = dds::monotonic_ns();  // a write asserts a manual-liveliness writer too
 }
@@ -122,6 +127,37 @@ void AgentNode::drain_states() {
   if (newest) handle(*newest);
 }
 
+void AgentNode::drain_plans() {
+  while (auto pl = plan_r_.take_one()) {
+    if (pl->vehicle_id != o_.id) continue;
+    const std::uint32_t held = pending_ ? pending_->plan_id : pilot_->plan_id();
+    if (pl->plan_id <= held) continue;  // older than, or the same as, what we have
+    try {
+      pending_ = wire::from_msg(*pl);
+    } catch (const wire::WireError& e) {
+      std::fprintf(stderr, "kairos-agent: vehicle %u: plan revision %u ignored (flying revision %u): %s\n", o_.id,
+                   pl->plan_id, pilot_->plan_id(), e.what());
+    }
+  }
+}
+
+void AgentNode::adopt_due_plan(double t, const core::VehicleState& measured) {
+  if (!pending_ || (!pending_->phases.empty() && t < pending_->phases.front().t_start_s)) return;
+  plan::VehiclePlan next = std::move(*pending_);
+  pending_.reset();
+  const std::uint32_t id = next.plan_id;
+  try {
+    if (!pilot_->replan(t, measured, std::move(next))) return;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "kairos-agent: vehicle %u: plan revision %u ignored (flying revision %u): %s\n", o_.id, id,
+                 pilot_->plan_id(), e.what());
+    return;
+  }
+  switch_t_s_ = t;
+  switch_ns_ = dds::monotonic_ns();
+  publish_status(msg::AgentStatus::kFlying, "re-planned");
+}
+
 void AgentNode::handle(const msg::VehicleState& s) {
   first_state_ = true;
   last_state_ns_ = dds::monotonic_ns();
@@ -156,7 +192,10 @@ void AgentNode::handle(const msg::VehicleState& s) {
   const double dt_used =
       (!has_last_ || s.step == last_step_ + 1) ? o_.dt_s : static_cast<double>(s.step - last_step_) * o_.dt_s;
   const core::VehicleState measured = wire::from_msg(s);
-  core::Command c = pilot_->update(t, dt_used, predictor_ ? predictor_->predict(s.step, measured) : measured);
+  const core::VehicleState given = predictor_ ? predictor_->predict(s.step, measured) : measured;
+  drain_plans();
+  adopt_due_plan(t, given);
+  core::Command c = pilot_->update(t, dt_used, given);
   if (predictor_) predictor_->sent(s.step, c);
   if (o_.fault.kind == Fault::kNanAtStep && s.step == o_.fault.step) {
     std::fprintf(stderr, "kairos-agent: vehicle %u: fault injection: NaN thrust at step %llu\n", o_.id,

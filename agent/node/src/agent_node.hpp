@@ -45,6 +45,11 @@ struct AgentOptions {
 // Single-threaded: the main thread waits on the state reader, runs the
 // controller and writes the command; no middleware callback runs kairos code
 // (dds.hpp: callbacks must be short), so nothing here is shared between threads.
+// Plan revisions are taken on this thread too, before each step's command: a
+// Plan sample for this vehicle with a plan_id above the one flown is held and
+// adopted (agent::Pilot::replan) at the first step whose t is at or after its
+// first phase's t_start_s (the planner's "from now"; a plan that arrives later
+// is adopted at once), and a Status sample reports the switch.
 class AgentNode {
  public:
   AgentNode(AgentOptions o, const std::atomic<bool>& stop);
@@ -58,6 +63,8 @@ class AgentNode {
   void publish_status(std::uint8_t phase, const std::string& note);
   void keep_alive();  // asserts the Status writer's liveliness every dds::kStatusAssertPeriod
   void drain_states();                           // takes every state sample, handles the newest
+  void drain_plans();                            // takes every plan sample, keeps the newest revision for us
+  void adopt_due_plan(double t, const core::VehicleState& measured);  // replan() once the revision is due
   void handle(const dds::msg::VehicleState& s);  // one state -> one command
   int wait_plan();                               // -1 on success, else exit code
   int wait_matched();                            // -1 once the sim's endpoints match, else exit code
@@ -73,6 +80,9 @@ class AgentNode {
   dds::Writer<dds::msg::Command> cmd_w_;
   std::unique_ptr<agent::Pilot> pilot_;
   std::unique_ptr<DelayPredictor> predictor_;  // playout_steps > 0
+  std::optional<plan::VehiclePlan> pending_;   // a newer revision, not yet due
+  double switch_t_s_ = -1.0;                   // sim time the revision flown was adopted (-1: the first plan)
+  std::int64_t switch_ns_ = 0;                 // CLOCK_MONOTONIC then (0: the first plan)
 
   bool has_last_ = false;
   std::uint64_t last_step_ = 0;  // the newest step answered

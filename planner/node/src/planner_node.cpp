@@ -87,7 +87,6 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
   // 2. The plans, exactly as in process, one Plan instance per vehicle.
   const plan::PlanResult plans = scenario::make_plans(s, initial);
   wire::PlanHeader h;
-  h.plan_id = 1;
   h.n_vehicles = static_cast<std::uint32_t>(n);
   for (const auto& vp : plans.vehicles) {
     h.target_w = s.mission == scenario::MissionType::kCatch ? s.catch_mission.target_w : vp.contact_w;

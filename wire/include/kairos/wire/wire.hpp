@@ -38,9 +38,9 @@ msg::Command to_msg(std::uint32_t id, std::uint64_t step, const core::Command& c
 core::Command from_msg(const msg::Command& m);
 
 // --- plan ----------------------------------------------------------------
-/// Header fields of a Plan that the VehiclePlan itself does not carry.
+/// Header fields of a Plan that the VehiclePlan itself does not carry
+/// (plan_id is VehiclePlan::plan_id).
 struct PlanHeader {
-  std::uint32_t plan_id = 1;
   std::uint32_t n_vehicles = 0;
   Eigen::Vector3d target_w = Eigen::Vector3d::Zero();  ///< the mission's meeting point (catch: the balloon)
 };

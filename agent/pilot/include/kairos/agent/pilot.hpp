@@ -59,16 +59,18 @@ class Pilot {
   /// The command answering the measured state of step k at t = k dt.
   core::Command update(double t, double dt, const core::VehicleState& measured);
 
-  /// Adopts a newer plan revision at t_now (before the update() of that
-  /// step). Returns false and changes nothing when plan.plan_id <= plan_id().
-  /// The phase of `plan` active at t_now is flown from t_now along a
-  /// transition from the current reference (before the first update(): from
-  /// the measured state, at rest in acceleration) onto its orbit, joining at
-  /// its t_tbg_end_s, or at t_now + the window ReplanLimits asks for when
-  /// that comes later (then also when t_now >= t_tbg_end_s, e.g. a circle
-  /// re-centred after its window: it is joined that long after t_now). A
-  /// later phase of `plan` starts at its own t_start_s as usual. Throws
-  /// std::invalid_argument for a plan without phases or for another vehicle.
+  /// Adopts a newer plan revision at t_now (call it before the update() of
+  /// that step). Returns false and changes nothing when plan.plan_id <=
+  /// plan_id(). The phase of `plan` active at t_now is flown from t_now along
+  /// a transition from the current reference (position, velocity,
+  /// acceleration; before the first update() there is none and the plan is
+  /// simply adopted) onto its orbit, joining it at its t_tbg_end_s. When less
+  /// than the window ReplanLimits asks for is left (also when t_now >=
+  /// t_tbg_end_s, e.g. a circle re-centred after its window) it joins that
+  /// window's length after t_now instead. Later phases of `plan` start at
+  /// their own t_start_s. The controller keeps its position TBG window, so the
+  /// switch has no jump (see the file comment). Throws std::invalid_argument
+  /// for a plan without phases or for another vehicle.
   bool replan(double t_now, const core::VehicleState& measured, plan::VehiclePlan plan);
 
   /// Revision of the plan flown (plan::VehiclePlan::plan_id).
