@@ -41,3 +41,17 @@ endif()
 
 # The cross-vendor interop suite.
 include(${CMAKE_CURRENT_SOURCE_DIR}/interop.cmake)
+
+# agent_node adopting plan revisions (issue #16), once per built vendor.
+add_executable(test_agent_replan test_agent_replan.cpp)
+target_link_libraries(test_agent_replan PRIVATE kairos_agent_node kairos_plan GTest::gtest_main)
+kairos_warnings(test_agent_replan)
+foreach(_vendor cyclone fastdds)
+  if(TARGET kairos_dds_${_vendor})
+    kairos_reserve_domains(_replan_domain 1)
+    add_test(NAME dds.agent_replan.${_vendor} COMMAND test_agent_replan)
+    set_tests_properties(dds.agent_replan.${_vendor} PROPERTIES
+      LABELS dds TIMEOUT 120
+      ENVIRONMENT "KAIROS_DDS=${_vendor};KAIROS_AGENT_REPLAN_DOMAIN=${_replan_domain}")
+  endif()
+endforeach()

@@ -23,6 +23,11 @@
 // being flown is kept (the same t_b), so the error xi_e = xi - xi_d and its
 // rate, hence S (48), S_d (49), S_q (47), sigma (46), S_r (50) and u (51), are
 // continuous at the switch; Lee's e_x, e_v, a_d and so F_d are continuous.
+// DEPARTURE: the paper has no re-planning; restarting its TBG at t_now, i.e.
+// (49) with S_d = S(t_now) and rho(t_now) = 0 (chi'(t0) = 0 in (63)), would
+// drop the approach velocity within 1/k; here the target's move goes into the
+// reference instead, shaped by the TBG's chi, and the error's TBG runs on, so
+// (64) still holds for the error at the (unchanged) t_b.
 // See docs/controllers.md, "Re-planning".
 #pragma once
 
