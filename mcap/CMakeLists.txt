@@ -1,5 +1,7 @@
-# kairos_mcap: streaming indexed MCAP writer (writer.hpp, crc32.hpp) and the
-# kairos message types as CDR channels with omgidl schemas (kairos_cdr.hpp),
+# kairos_mcap: streaming indexed MCAP writer (writer.hpp, crc32.hpp), the
+# streaming reader (reader.hpp) and the
+# kairos message types as CDR channels with omgidl schemas (kairos_cdr.hpp,
+# read back by kairos_cdr_read.hpp),
 # and the Foxglove 3-D and Plot channels (foxglove.hpp, foxglove_view.hpp).
 # No DDS, no threads; compression from Debian's liblz4-dev and libzstd-dev.
 find_package(PkgConfig REQUIRED)
@@ -15,7 +17,9 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/kairos_idl.cpp.in ${CMAKE_CURRENT_BIN
 add_library(kairos_mcap STATIC
   src/crc32.cpp
   src/writer.cpp
+  src/reader.cpp
   src/kairos_cdr.cpp
+  src/kairos_cdr_read.cpp
   src/kairos_recording.cpp
   src/foxglove.cpp
   src/foxglove_view.cpp

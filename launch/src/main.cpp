@@ -1,6 +1,7 @@
 // `kairos`: the launcher. `kairos run SCENARIO` runs a scenario and writes a
 // run directory (metrics.json, trajectory.csv, plot.png, logs); `kairos sweep
-// SCENARIO` flies its robustness sweep (sweep_cmd.hpp).
+// SCENARIO` flies its robustness sweep (sweep_cmd.hpp); `kairos replay FILE.mcap`
+// republishes a recording (replay_player.hpp).
 #include <signal.h>
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include "kairos/node/common.hpp"
 #include "kairos/node/exit_codes.hpp"
 #include "kairos/scenario/scenario.hpp"
+#include "replay_player.hpp"
 #include "sweep_cmd.hpp"
 #include "kairos/security/security.hpp"
 
@@ -31,6 +33,7 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 int main(int argc, char** argv) {
   using namespace kairos;
   if (argc >= 2 && std::string(argv[1]) == "security") return security::cli_main(argc - 1, argv + 1);
+  if (argc >= 2 && std::string(argv[1]) == "replay") return launch::replay_main(argc - 1, argv + 1);
   auto parsed = launch::parse_args(argc, argv, std::cout, std::cerr);
   if (const int* rc = std::get_if<int>(&parsed)) return *rc;
   launch::Cli& cli = std::get<launch::Cli>(parsed);
