@@ -10,11 +10,12 @@ set(KAIROS_FUZZ_RUNS 10000 CACHE STRING "Mutated inputs per fuzz target in ctest
 
 set(_fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 # target -> libraries it links -> extra corpus directories / dictionary
-set(_fuzz_targets scenario wire plan cli)
+set(_fuzz_targets scenario wire plan cli mcap)
 set(_fuzz_libs_scenario kairos_scenario)
 set(_fuzz_libs_wire kairos_wire)
 set(_fuzz_libs_plan kairos_plan kairos_pilot)
 set(_fuzz_libs_cli kairos_launch_cli kairos_agent_node)
+set(_fuzz_libs_mcap kairos_mcap)
 set(_fuzz_seed_scenario ${PROJECT_SOURCE_DIR}/scenarios)
 
 if(KAIROS_FUZZ)
@@ -27,7 +28,7 @@ if(KAIROS_FUZZ)
   # call them).
   foreach(lib kairos_core kairos_plan kairos_wire kairos_scenario kairos_scenario_core kairos_scenario_sim
           kairos_scenario_agent kairos_control kairos_pilot kairos_dynamics kairos_world
-          kairos_record kairos_launch_cli kairos_agent_node kairos_node_common)
+          kairos_record kairos_launch_cli kairos_agent_node kairos_node_common kairos_mcap)
     if(TARGET ${lib})
       target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_san})
     endif()

@@ -178,7 +178,7 @@ int replay(const ReplayOptions& o, const std::atomic<bool>& stop) {
   try {
     plan = scan(o.file, o.lossless);
   } catch (const mcap::McapError& e) {
-    std::fprintf(stderr, "kairos replay: %s\n", e.what());
+    std::fprintf(stderr, "kairos replay: %s\n", mcap::printable(e.what()).c_str());
     return node::kExitUsage;
   }
   if (plan.messages == 0) {
@@ -317,7 +317,7 @@ int replay(const ReplayOptions& o, const std::atomic<bool>& stop) {
       if (o.lossless) return node::kExitMiddleware;
     }
   } catch (const mcap::McapError& e) {
-    std::fprintf(stderr, "kairos replay: %s (did the file change while replaying?)\n", e.what());
+    std::fprintf(stderr, "kairos replay: %s (did the file change while replaying?)\n", mcap::printable(e.what()).c_str());
     return node::kExitUsage;
   } catch (const dds::Error& e) {
     std::fprintf(stderr, "kairos replay: middleware error: %s\n", e.what());

@@ -140,11 +140,11 @@ class McapReader::Cursor {
 McapReader::McapReader(const std::string& path, ReaderOptions o) : name_(path), opt_(o) {
   errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) throw McapError("mcap: " + path + ": cannot open: " + std::strerror(errno));
+  if (f == nullptr) throw McapError(printable("mcap: " + path + ": cannot open: " + std::strerror(errno)));
   struct stat st{};
   if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
     std::fclose(f);
-    throw McapError("mcap: " + path + ": not a regular file");
+    throw McapError(printable("mcap: " + path + ": not a regular file"));
   }
   src_ = std::make_unique<FileSource>(f, static_cast<std::uint64_t>(st.st_size));
   start();
@@ -157,15 +157,21 @@ McapReader::McapReader(const std::uint8_t* data, std::size_t size, std::string n
 
 McapReader::~McapReader() { ZSTD_freeDCtx(static_cast<ZSTD_DCtx*>(zstd_)); }
 
+std::string printable(std::string s) {
+  for (char& ch : s)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
+  return s;
+}
+
 void McapReader::malformed(std::uint64_t offset, const std::string& what) const {
-  throw McapFormatError("mcap: " + name_ + ": byte " + std::to_string(offset) + ": " + what + " (the file is damaged or not MCAP)",
+  throw McapFormatError(printable("mcap: " + name_ + ": byte " + std::to_string(offset) + ": " + what +
+                                  " (the file is damaged or not MCAP)"),
                         false);
 }
 
 void McapReader::truncated(std::uint64_t offset, const std::string& what) const {
-  throw McapFormatError("mcap: " + name_ + ": cut short (" + std::to_string(src_->size()) + " bytes): " + what +
-                            " at byte " + std::to_string(offset) +
-                            " (the writer stopped before closing the file)",
+  throw McapFormatError(printable("mcap: " + name_ + ": cut short (" + std::to_string(src_->size()) + " bytes): " + what +
+                                  " at byte " + std::to_string(offset) + " (the writer stopped before closing the file)"),
                         true);
 }
 

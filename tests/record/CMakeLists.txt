@@ -76,3 +76,27 @@ add_test(NAME record_interrupted_run
 set_tests_properties(record_interrupted_run PROPERTIES LABELS record FIXTURES_SETUP record_interrupted TIMEOUT 60)
 add_test(NAME record_interrupted_foxglove COMMAND ${KAIROS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate.mjs ${_irun}/run.mcap --min-states 100)
 set_tests_properties(record_interrupted_foxglove PROPERTIES LABELS record FIXTURES_REQUIRED record_interrupted TIMEOUT 60)
+
+# kairos replay: a recorded catch (kairos run --record over DDS) replayed onto
+# another domain drives a passive checker (a second kairos-record) to the same
+# samples: every kairos topic, same count, payloads byte-equal, same order
+# (replay_check.sh says why --lossless makes that exact under load). The
+# source run may end 1 (a success criterion failed: on the shared box an
+# agent's 400 ms liveliness lease can lapse): the replay needs a complete
+# recording, not a successful catch, and replay_compare.mjs asks for all 7
+# kairos topics in it.
+kairos_reserve_domains(_replay_domain 2)
+math(EXPR _replay_target_domain "${_replay_domain} + 1")
+set(_rsrc ${CMAKE_CURRENT_BINARY_DIR}/replay_source)
+add_test(NAME record_replay_source
+  COMMAND sh -c "rm -rf ${_rsrc}; $<TARGET_FILE:kairos> run ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml --record --no-plot --domain ${_replay_domain} --out ${_rsrc}; rc=$?; echo \"kairos run exited $rc\"; test $rc -le 1 && test -s ${_rsrc}/run.mcap")
+set_tests_properties(record_replay_source PROPERTIES LABELS record FIXTURES_SETUP record_replay TIMEOUT 120)
+add_test(NAME record_replay_same_samples
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/replay_check.sh $<TARGET_FILE:kairos> $<TARGET_FILE:kairos-record> ${KAIROS_NODE}
+          ${_rsrc}/run.mcap ${_replay_target_domain} ${CMAKE_CURRENT_BINARY_DIR}/replay_check)
+set_tests_properties(record_replay_same_samples PROPERTIES LABELS record FIXTURES_REQUIRED record_replay TIMEOUT 300)
+# Bad input: exit 3 and one line, before any DDS traffic (on kairos-mcap-sample's file).
+add_test(NAME record_replay_bad_input
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/replay_bad_input.sh $<TARGET_FILE:kairos> ${_out}/sample-zstd.mcap
+          ${CMAKE_CURRENT_BINARY_DIR}/replay_bad_input)
+set_tests_properties(record_replay_bad_input PROPERTIES LABELS record FIXTURES_REQUIRED record_sample TIMEOUT 60)

@@ -42,6 +42,10 @@ class McapFormatError : public McapError {
   bool truncated_;
 };
 
+// `s` with control characters shown as '?': text quoted from a file (topic and
+// schema names, compression) keeps an error message on one line.
+std::string printable(std::string s);
+
 struct ReaderOptions {
   // Largest chunk (uncompressed) accepted; the writer closes chunks at 1 MiB.
   std::uint64_t max_chunk_bytes = 256ull << 20;
