@@ -85,8 +85,9 @@ set_tests_properties(record_interrupted_foxglove PROPERTIES LABELS record FIXTUR
 # agent's 400 ms liveliness lease can lapse): the replay needs a complete
 # recording, not a successful catch, and replay_compare.mjs asks for all 7
 # kairos topics in it.
-kairos_reserve_domains(_replay_domain 2)
+kairos_reserve_domains(_replay_domain 3)
 math(EXPR _replay_target_domain "${_replay_domain} + 1")
+math(EXPR _replay_timing_domain "${_replay_domain} + 2")
 set(_rsrc ${CMAKE_CURRENT_BINARY_DIR}/replay_source)
 add_test(NAME record_replay_source
   COMMAND sh -c "rm -rf ${_rsrc}; $<TARGET_FILE:kairos> run ${PROJECT_SOURCE_DIR}/scenarios/catch.yaml --record --no-plot --domain ${_replay_domain} --out ${_rsrc}; rc=$?; echo \"kairos run exited $rc\"; test $rc -le 1 && test -s ${_rsrc}/run.mcap")
@@ -100,3 +101,8 @@ add_test(NAME record_replay_bad_input
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/replay_bad_input.sh $<TARGET_FILE:kairos> ${_out}/sample-zstd.mcap
           ${CMAKE_CURRENT_BINARY_DIR}/replay_bad_input)
 set_tests_properties(record_replay_bad_input PROPERTIES LABELS record FIXTURES_REQUIRED record_sample TIMEOUT 60)
+# The recorded timing kept: the in-process catch (12 s of log time) replayed
+# at --rate 4 takes 3 s of writes (replay_timing.sh has the bounds).
+add_test(NAME record_replay_timing
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/replay_timing.sh $<TARGET_FILE:kairos> ${_run}/run.mcap ${_replay_timing_domain} 4)
+set_tests_properties(record_replay_timing PROPERTIES LABELS record FIXTURES_REQUIRED record_inprocess TIMEOUT 60)
