@@ -1,7 +1,10 @@
 #include "replay_player.hpp"
 
+#include <fnmatch.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -23,12 +26,11 @@ namespace topics = dds::topics;
 using Clock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kReaderSideMargin{500};
 
-// One replayed channel: its topic, the identity that owns the topic (for
-// --secure) and, once opened, its writer.
+// One replayed channel: its topic and, once opened, its writer.
 class Out {
  public:
-  Out(std::string topic, dds::QosProfile qos, std::string identity)
-      : topic_(std::move(topic)), qos_(qos), identity_(std::move(identity)), reliable_(dds::qos_spec(qos).reliable),
+  Out(std::string topic, dds::QosProfile qos)
+      : topic_(std::move(topic)), qos_(qos), reliable_(dds::qos_spec(qos).reliable),
         keep_last_(!dds::qos_spec(qos).keep_all) {}
   virtual ~Out() = default;
   virtual void decode(const std::uint8_t* data, std::size_t size) = 0;  // throws McapError
@@ -39,25 +41,23 @@ class Out {
   virtual void assert_liveliness() = 0;
 
   const std::string& topic() const { return topic_; }
-  const std::string& identity() const { return identity_; }
   bool reliable() const { return reliable_; }
   // A newer sample replaces an unacknowledged one in the writer's history.
   bool keep_last() const { return keep_last_; }
   bool is_status() const { return qos_ == dds::QosProfile::Status; }
   std::uint64_t count = 0;
+  std::uint64_t first_log = UINT64_MAX, last_log = 0;  // log times of its messages [ns]
 
  protected:
   std::string topic_;
   dds::QosProfile qos_;
-  std::string identity_;
   bool reliable_, keep_last_;
 };
 
 template <class T>
 class TypedOut final : public Out {
  public:
-  TypedOut(const dds::Topic<T>& t, dds::QosProfile qos, std::string identity)
-      : Out(t.name, qos, std::move(identity)), t_(t) {}
+  TypedOut(const dds::Topic<T>& t, dds::QosProfile qos) : Out(t.name, qos), t_(t) {}
   void decode(const std::uint8_t* data, std::size_t size) override { mcap::from_cdr(data, size, m_); }
   void open(dds::Participant& p) override { w_ = p.create_writer<T>(topic_, qos_); }
   void write(const std::uint8_t* data, std::size_t size) override {
@@ -100,29 +100,29 @@ dds::QosProfile write_qos(dds::QosProfile q, bool lossless) {
 }
 
 template <class T>
-std::unique_ptr<Out> typed(const dds::Topic<T>& t, std::string identity, const mcap::McapReader& r,
+std::unique_ptr<Out> typed(const dds::Topic<T>& t, const mcap::McapReader& r,
                            const mcap::McapReader::Channel& c, bool lossless) {
   const mcap::McapReader::Schema* s = r.schema(c.schema_id);
   if (c.message_encoding != mcap::kCdrEncoding || s == nullptr || s->name != mcap::kSchemaName<T>)
     throw mcap::McapError("channel '" + c.topic + "' carries " + (s ? "schema '" + s->name + "'" : std::string("no schema")) +
                           " in '" + c.message_encoding + "', not " + std::string(mcap::kSchemaName<T>) +
                           " in cdr: not a kairos recording");
-  return std::make_unique<TypedOut<T>>(t, write_qos(t.qos, lossless), std::move(identity));
+  return std::make_unique<TypedOut<T>>(t, write_qos(t.qos, lossless));
 }
 
 std::unique_ptr<Out> out_for(const mcap::McapReader& r, const mcap::McapReader::Channel& c, bool lossless,
                              std::uint32_t& vehicles) {
   const std::string& t = c.topic;
-  if (t == topics::kPlan.name) return typed(topics::kPlan, security::planner_identity(), r, c, lossless);
-  if (t == topics::kSwarm.name) return typed(topics::kSwarm, security::sim_identity(), r, c, lossless);
-  if (t == topics::kStatus.name) return typed(topics::kStatus, security::agent_identity(0), r, c, lossless);
+  if (t == topics::kPlan.name) return typed(topics::kPlan, r, c, lossless);
+  if (t == topics::kSwarm.name) return typed(topics::kSwarm, r, c, lossless);
+  if (t == topics::kStatus.name) return typed(topics::kStatus, r, c, lossless);
   if (auto id = vehicle_id(t, "state")) {
     vehicles = std::max(vehicles, *id + 1);
-    return typed(topics::vehicle_state(*id), security::sim_identity(), r, c, lossless);
+    return typed(topics::vehicle_state(*id), r, c, lossless);
   }
   if (auto id = vehicle_id(t, "command")) {
     vehicles = std::max(vehicles, *id + 1);
-    return typed(topics::vehicle_command(*id), security::agent_identity(*id), r, c, lossless);
+    return typed(topics::vehicle_command(*id), r, c, lossless);
   }
   return nullptr;
 }
@@ -135,7 +135,6 @@ struct ReplayPlan {
   std::map<mcap::ChannelId, std::unique_ptr<Out>> outs;  // replayed channels
   std::uint64_t messages = 0, skipped = 0;
   std::size_t skipped_channels = 0;
-  std::uint64_t first_log = 0, last_log = 0;
   std::uint32_t vehicles = 0;
 };
 
@@ -163,8 +162,8 @@ ReplayPlan scan(const std::string& file, bool lossless) {
     } catch (const mcap::McapError& e) {
       throw mcap::McapError("mcap: " + file + ": message " + std::to_string(m.sequence) + " on '" + o.topic() + "': " + e.what());
     }
-    if (p.messages == 0) p.first_log = m.log_time_ns;
-    p.last_log = std::max(p.last_log, m.log_time_ns);
+    o.first_log = std::min(o.first_log, m.log_time_ns);
+    o.last_log = std::max(o.last_log, m.log_time_ns);
     ++o.count;
     ++p.messages;
   }
@@ -187,23 +186,40 @@ int replay(const ReplayOptions& o, const std::atomic<bool>& stop) {
     return node::kExitUsage;
   }
 
-  // Participants: one, or with --secure one per identity that owns a topic.
-  std::map<std::string, std::unique_ptr<dds::Participant>> participants;
+  // One participant. With --secure it has one identity (Cyclone holds one
+  // per domain and process), so only the topics that identity may publish
+  // are replayed.
+  std::unique_ptr<dds::Participant> participant;
   try {
     node::DdsFlags f;
     f.domain = o.domain;
     f.secure = o.secure_dir;
-    for (auto& [id, out] : plan.outs) {
-      const std::string key = o.secure_dir.empty() ? std::string("kairos-replay") : out->identity();
-      auto& p = participants[key];
-      if (!p) {
-        dds::ParticipantOptions po;
-        po.name = "kairos-replay";
-        po.security = node::security_for(f, key, plan.vehicles);
-        p = dds::make_participant(o.vendor, o.domain, po);
+    dds::ParticipantOptions po;
+    po.name = "kairos-replay";
+    if (!o.secure_dir.empty()) {
+      const security::Grant g = security::grant_for(o.identity, plan.vehicles);
+      for (auto it = plan.outs.begin(); it != plan.outs.end();) {
+        const bool granted = std::any_of(g.publish.begin(), g.publish.end(), [&](const std::string& pattern) {
+          return fnmatch(pattern.c_str(), it->second->topic().c_str(), 0) == 0;
+        });
+        if (granted) {
+          ++it;
+          continue;
+        }
+        plan.messages -= it->second->count;
+        plan.skipped += it->second->count;
+        ++plan.skipped_channels;
+        it = plan.outs.erase(it);
       }
-      out->open(*p);
+      if (plan.outs.empty()) {
+        std::fprintf(stderr, "kairos replay: identity '%s' may publish none of the recorded kairos topics (sim: states and "
+                     "swarm, planner: plans, agent-<i>: command i and status)\n", o.identity.c_str());
+        return node::kExitUsage;
+      }
+      po.security = node::security_for(f, o.identity, plan.vehicles);
     }
+    participant = dds::make_participant(o.vendor, o.domain, po);
+    for (auto& [id, out] : plan.outs) out->open(*participant);
   } catch (const security::ConfigError& e) {
     std::fprintf(stderr, "kairos replay: %s\n", e.what());
     return node::kExitUsage;
@@ -214,7 +230,12 @@ int replay(const ReplayOptions& o, const std::atomic<bool>& stop) {
     std::fprintf(stderr, "kairos replay: middleware error: %s\n", e.what());
     return node::kExitMiddleware;
   }
-  const double span_s = static_cast<double>(plan.last_log - plan.first_log) * 1e-9;
+  std::uint64_t first_log = UINT64_MAX, last_log = 0;
+  for (const auto& [id, out] : plan.outs) {
+    first_log = std::min(first_log, out->first_log);
+    last_log = std::max(last_log, out->last_log);
+  }
+  const double span_s = static_cast<double>(last_log - first_log) * 1e-9;
   std::fprintf(stderr, "kairos replay: %llu samples on %zu kairos topics (%.1f s recorded) from %s onto domain %d (%s) at rate %g; "
                "%llu messages on %zu other channels skipped\n",
                static_cast<unsigned long long>(plan.messages), plan.outs.size(), span_s, o.file.c_str(), o.domain,
@@ -346,7 +367,14 @@ int replay_main(int argc, char** argv) {
                "a plan or status sample once its predecessor is acknowledged, a swarm sample once every reliable one before it is (the timing stretches instead)");
   app.add_option("--ack-timeout-s", o.ack_timeout_s, "bound on each acknowledgement wait [s] (default 10)")
       ->check(node::finite_positive());
+  app.add_option("--identity", o.identity, "with --secure: the identity of DIR to publish as (sim, planner, agent-<i>); "
+                 "only its topics are replayed (one kairos replay per identity for more)");
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;
+  if (f.secure.empty() != o.identity.empty()) {
+    std::fprintf(stderr, "kairos replay: %s\n", f.secure.empty() ? "--identity is for --secure DIR (drop it, or add --secure)"
+                 : "--secure needs --identity sim|planner|agent-<i>: the topics of one identity are replayed per process");
+    return node::kExitUsage;
+  }
   const auto& stop = node::install_stop_handlers();
   try {
     o.vendor = dds::resolve_vendor(f.dds);

@@ -32,7 +32,8 @@ struct ReplayOptions {
   dds::Vendor vendor = dds::Vendor::Cyclone;
   double rate = 1.0;          ///< recorded seconds per wall second
   double max_gap_s = 10.0;    ///< longest pause between two messages, after scaling [s]
-  std::string secure_dir;     ///< DDS Security: each topic written by the identity that owns it
+  std::string secure_dir;     ///< DDS Security directory ("" = plain DDS)
+  std::string identity;       ///< with secure_dir: publish as this identity, only the topics it may publish
   int wait_readers = 0;       ///< before the first sample, wait until every writer has this many readers
   double match_timeout_s = 30.0;  ///< ... for at most this long (then exit 2)
   /// No sample lost to a slow reliable reader: State and Command written

@@ -39,5 +39,7 @@ expect "rate" "$good" --domain 1 --rate 0
 expect "rate" "$good" --domain 1 --rate nan
 expect "max-gap-s" "$good" --domain 1 --max-gap-s -1
 expect "DDS vendor" "$good" --domain 1 --dds nosuch
-expect "kairos security init" "$good" --domain 1 --secure "$work/no-such-dir"
+expect "needs --identity" "$good" --domain 1 --secure "$work/no-such-dir"
+expect "is for --secure" "$good" --domain 1 --identity sim
+expect "kairos security init" "$good" --domain 1 --secure "$work/no-such-dir" --identity sim
 exit $((fails != 0))
