@@ -6,7 +6,7 @@ target_include_directories(kairos_launch_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(kairos_launch_cli PUBLIC kairos_scenario kairos_sweep kairos_node_common CLI11::CLI11)
 kairos_warnings(kairos_launch_cli)
 
-add_executable(kairos src/main.cpp src/inprocess.cpp src/distributed.cpp src/supervisor.cpp src/record_child.cpp src/sweep_cmd.cpp)
+add_executable(kairos src/main.cpp src/inprocess.cpp src/distributed.cpp src/shards.cpp src/supervisor.cpp src/record_child.cpp src/sweep_cmd.cpp)
 target_link_libraries(kairos PRIVATE kairos_launch_cli kairos_sweep kairos_scenario kairos_pilot kairos_world kairos_record kairos_dds kairos_node_common kairos_mcap kairos_wire
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 kairos_warnings(kairos)

@@ -49,7 +49,10 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
   run->add_option("--dds-planner", dist.dds_planner, "vendor of kairos-planner (mixed runs)");
   run->add_option("--dds-agents", dist.dds_agents, "vendor of every kairos-agent (mixed runs)");
   run->add_option("--domain", c.domain_text, "DDS domain id 0-232 (default: a fresh one per run; required with --only)");
-  run->add_option("--only", c.only, "start only this host's share: sim,planner,agents=A-B (multi-machine runs)");
+  run->add_option("--only", c.only, "start only this host's share: sim,planner,agents=A-B (multi-machine runs); sim=S: shard S of --sims M");
+  run->add_option("--sims", dist.sims, "M sharded sims, each integrating the vehicles i = S (mod M); trajectory.csv and "
+                                       "metrics.json merged as one sim writes them (docs/distributed.md, \"Sharded sim\")")
+      ->check(CLI::Range(1, 100000));
   run->add_option("--fault", c.faults, "test hook: ID:SPEC passes --fault SPEC to agent ID (e.g. 1:hang-at-step:2000)");
   run->add_option("--timeout-s", dist.timeout_s, "bound on the whole run [s] (default: derived from the scenario)");
   run->add_option("--secure", dist.secure_dir, "DDS Security: directory made by `kairos security init` (docs/security.md)");
@@ -110,6 +113,9 @@ std::string apply_run_flags_quoted(Cli& c, std::size_t agents) {
       return "--domain '" + shown(c.domain_text) + "' is not a DDS domain id (use 0-232)";
     dist.domain = d;
   }
+  if (dist.sims > agents)
+    return "--sims " + std::to_string(dist.sims) + " is more sims than the run's " + std::to_string(agents) +
+           " vehicles (use at most --agents sims)";
   if (!c.only.empty()) {
     const std::string err = parse_only(c.only, agents, dist);
     if (!err.empty()) return err;
@@ -136,11 +142,22 @@ std::string parse_only(const std::string& spec, std::size_t n, DistributedOption
   d.only_set = true;
   d.only_sim = d.only_planner = false;
   d.only_agents.clear();
+  d.only_sims.clear();
   std::stringstream ss(spec);
   std::string part;
   while (std::getline(ss, part, ',')) {
     if (part == "sim") {
       d.only_sim = true;
+    } else if (part.rfind("sim=", 0) == 0) {
+      std::size_t s = 0;
+      std::stringstream rs(part.substr(4));
+      char extra = 0;
+      if (!(rs >> s) || rs >> extra || part[4] == '-' || part[4] == '+')
+        return "--only: '" + shown(part) + "' is not sim=S (S a shard of --sims M, 0-" + std::to_string(d.sims - 1) + ")";
+      if (s >= d.sims)
+        return "--only: sim=" + std::to_string(s) + " out of range: the run has --sims " + std::to_string(d.sims) + " (shards 0-" +
+               std::to_string(d.sims - 1) + ")";
+      d.only_sims.insert(s);
     } else if (part == "planner") {
       d.only_planner = true;
     } else if (part == "agents") {
@@ -160,7 +177,7 @@ std::string parse_only(const std::string& spec, std::size_t n, DistributedOption
                std::to_string(n - 1) + ")";
       for (std::size_t i = lo; i <= hi; ++i) d.only_agents.insert(i);
     } else {
-      return "--only: unknown part '" + shown(part) + "' (use sim, planner, agents, agents=A-B)";
+      return "--only: unknown part '" + shown(part) + "' (use sim, sim=S, planner, agents, agents=A-B)";
     }
   }
   return "";

@@ -36,7 +36,7 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
 /// --fault) applied to c.dist; "" or the one-line error (without "kairos: ").
 std::string apply_run_flags(Cli& c, std::size_t agents);
 
-/// --only SPEC (sim,planner,agents,agents=A-B) into d for a run of n agents; "" or the error.
+/// --only SPEC (sim,sim=S,planner,agents,agents=A-B) into d for a run of n agents (d.sims set); "" or the error.
 std::string parse_only(const std::string& spec, std::size_t n_agents, DistributedOptions& d);
 
 }  // namespace kairos::launch

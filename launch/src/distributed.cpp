@@ -13,6 +13,7 @@
 #include "kairos/security/security.hpp"
 #include "kairos/node/exit_codes.hpp"
 #include "record_child.hpp"
+#include "shards.hpp"
 #include "supervisor.hpp"
 
 namespace kairos::launch {
@@ -94,19 +95,24 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
   const double budget = d.timeout_s > 0 ? d.timeout_s
                                         : 120.0 + (d.mode == "realtime" ? 3.0 * s.duration_s / d.rate : 20.0 * s.duration_s);
   Supervisor sup;
-  std::size_t sim = SIZE_MAX, planner = SIZE_MAX, recorder = SIZE_MAX;
+  std::size_t planner = SIZE_MAX, recorder = SIZE_MAX;
+  std::vector<std::size_t> sims;  // the kairos-sim children (M > 1: shard S of M, run directory shard_dir(S))
   std::vector<std::size_t> agents;
   try {
     if (o.record) recorder = start_recorder(sup, {bin, d.dds, domain, o.out_dir, rs.agents, budget}, logs);
-    if (!d.only_set || d.only_sim) {
+    for (std::size_t sh = 0; sh < d.sims; ++sh) {
+      if (d.only_set && !d.only_sim && !d.only_sims.count(sh)) continue;
+      const bool sharded = d.sims > 1;
       std::vector<std::string> a{bin + "/kairos-sim"};
       const auto c = common(vendor(d.dds_sim));
       a.insert(a.end(), c.begin(), c.end());
       a.insert(a.end(), {"--agents", std::to_string(rs.agents), "--seed", std::to_string(rs.seed), "--mode", d.mode,
-                         "--rate", std::to_string(d.rate), "--out", o.out_dir});
+                         "--rate", std::to_string(d.rate), "--out", sharded ? shard_dir(o.out_dir, sh) : o.out_dir});
+      if (sharded) a.insert(a.end(), {"--shard", std::to_string(sh) + "/" + std::to_string(d.sims)});
       if (o.log_hz > 0) a.insert(a.end(), {"--log-hz", std::to_string(o.log_hz)});
       if (d.playout_steps > 0) a.insert(a.end(), {"--playout-steps", std::to_string(d.playout_steps)});
-      sim = sup.spawn("sim", a, logs + "/sim.log");
+      const std::string name = sharded ? "sim-" + std::to_string(sh) : "sim";
+      sims.push_back(sup.spawn(name, a, logs + "/" + name + ".log"));
     }
     if (!d.only_set || d.only_planner) {
       std::vector<std::string> a{bin + "/kairos-planner"};
@@ -149,8 +155,13 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       code = node::kExitMiddleware;
       break;
     }
-    if (sim != SIZE_MAX) {
-      if (!sup.children()[sim].running) break;
+    if (!sims.empty()) {
+      bool running = false, failed = false;  // a failed shard ends the run: its vehicles are not flown
+      for (std::size_t i : sims) {
+        running |= sup.children()[i].running;
+        failed |= !sup.children()[i].running && sup.children()[i].exit_code >= 2;
+      }
+      if (!running || failed) break;
       if (planner != SIZE_MAX && !sup.children()[planner].running && sup.children()[planner].exit_code >= 2) {
         fatal = "planner failed (exit " + std::to_string(sup.children()[planner].exit_code) +
                 "): " + last_line(sup.children()[planner].log_path);
@@ -164,13 +175,16 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  if (fatal.empty() && sim != SIZE_MAX) {
-    const Child& c = sup.children()[sim];
-    if (c.exit_code == node::kExitOk || c.exit_code == node::kExitCriteria) {
-      code = c.exit_code;
-    } else {
-      code = c.exit_code == node::kExitUsage ? node::kExitUsage : node::kExitMiddleware;
-      fatal = "kairos-sim failed (exit " + std::to_string(c.exit_code) + "): " + last_line(c.log_path);
+  if (fatal.empty() && !sims.empty()) {
+    for (std::size_t i : sims) {
+      const Child& c = sup.children()[i];
+      if (c.running) continue;  // another shard failed first
+      if (c.exit_code == node::kExitOk || c.exit_code == node::kExitCriteria) {
+        code = std::max(code, c.exit_code);
+      } else if (fatal.empty()) {
+        code = c.exit_code == node::kExitUsage ? node::kExitUsage : node::kExitMiddleware;
+        fatal = "kairos-" + c.name + " failed (exit " + std::to_string(c.exit_code) + "): " + last_line(c.log_path);
+      }
     }
     // Let the planner report and the agents finish their last step.
     if (planner != SIZE_MAX) sup.wait(planner, std::chrono::milliseconds(5000));
@@ -182,13 +196,26 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       code = std::max(code, static_cast<int>(node::kExitMiddleware));
     }
   sup.stop_all(std::chrono::milliseconds(1000));
-  if (sim == SIZE_MAX) {
+  if (d.sims > 1 && sims.size() == d.sims && fatal.empty()) {  // every shard flew here: merge them into the run directory
+    const MergeResult mr = merge_shards(o.out_dir);
+    if (!mr.error.empty()) {
+      fatal = "merging the " + std::to_string(d.sims) + " shards: " + mr.error;
+      code = node::kExitMiddleware;
+    } else {
+      code = mr.success && !mr.any_lost ? node::kExitOk : node::kExitCriteria;
+    }
+  }
+  if (sims.empty() || sims.size() < d.sims) {  // no sim here, or only some shards (merged later: kairos merge-shards)
     for (std::size_t i = 0; i < sup.children().size(); ++i)
       if (i != recorder && sup.children()[i].exit_code != 0)
         code = std::max(code, sup.children()[i].exit_code == 1 ? 1 : 2);
     if (!fatal.empty()) std::fprintf(stderr, "kairos: %s\n", fatal.c_str());
     for (const Child& c : sup.children())
       std::printf("kairos: %s exited %d (log %s)\n", c.name.c_str(), c.exit_code, c.log_path.c_str());
+    if (!sims.empty())
+      std::printf("kairos: shard(s) written under %s/shards; once all %zu have flown, gather their shards/S directories "
+                  "under one RUN_DIR/shards and run: kairos merge-shards RUN_DIR\n",
+                  o.out_dir.c_str(), d.sims);
     return code;
   }
 

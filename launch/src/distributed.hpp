@@ -21,6 +21,8 @@ struct DistributedOptions {
   int domain = -1;               ///< -1: a fresh one
   bool only_set = false;         ///< --only given: start just this host's share
   bool only_sim = true, only_planner = true;
+  std::size_t sims = 1;          ///< --sims M: M sharded kairos-sim (shards.hpp)
+  std::set<std::size_t> only_sims;  ///< --only sim=S: these shards (only_sim: every one)
   std::set<std::size_t> only_agents;  ///< with only_set
   std::map<std::size_t, std::string> faults;  ///< agent id -> --fault spec (test hook)
   double timeout_s = 0.0;        ///< 0: derived from the scenario

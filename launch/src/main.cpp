@@ -18,6 +18,7 @@
 #include "kairos/node/common.hpp"
 #include "kairos/node/exit_codes.hpp"
 #include "kairos/scenario/scenario.hpp"
+#include "shards.hpp"
 #include "sweep_cmd.hpp"
 #include "kairos/security/security.hpp"
 
@@ -31,6 +32,7 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 int main(int argc, char** argv) {
   using namespace kairos;
   if (argc >= 2 && std::string(argv[1]) == "security") return security::cli_main(argc - 1, argv + 1);
+  if (argc >= 2 && std::string(argv[1]) == "merge-shards") return launch::merge_shards_main(argc - 1, argv + 1);
   auto parsed = launch::parse_args(argc, argv, std::cout, std::cerr);
   if (const int* rc = std::get_if<int>(&parsed)) return *rc;
   launch::Cli& cli = std::get<launch::Cli>(parsed);
@@ -48,6 +50,10 @@ int main(int argc, char** argv) {
     if (cli.sweep) return launch::run_sweep(cli.sweep_cli, g_stop);
     if (cli.inprocess && cli.dist.playout_steps > 0) {
       std::fprintf(stderr, "kairos: --playout-steps is for DDS runs (in process there is no network delay); drop one of the two\n");
+      return node::kExitUsage;
+    }
+    if (cli.inprocess && dist.sims > 1) {
+      std::fprintf(stderr, "kairos: --sims shards the DDS sim and --inprocess has none (drop one of them)\n");
       return node::kExitUsage;
     }
     if (!cli.inprocess && opt.delay_steps) {

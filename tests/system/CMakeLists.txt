@@ -70,3 +70,17 @@ target_compile_definitions(test_system_controller_lee PRIVATE KAIROS_TEST_DOMAIN
 add_dependencies(test_system_controller_lee kairos kairos-sim kairos-agent kairos-planner)
 kairos_warnings(test_system_controller_lee)
 gtest_discover_tests(test_system_controller_lee PROPERTIES LABELS system TIMEOUT 300)
+
+# The sharded sim: kairos run --sims 2 equals --sims 1 (Cyclone and Fast DDS), bad shard specs.
+add_executable(test_system_shard test_shard.cpp)
+target_link_libraries(test_system_shard PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_system_shard PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+kairos_reserve_domains(_shard_domains 3)
+target_compile_definitions(test_system_shard PRIVATE KAIROS_TEST_DOMAIN_BASE=${_shard_domains} KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_SIM_BIN="$<TARGET_FILE:kairos-sim>" KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+if(TARGET kairos_dds_fastdds)
+  target_compile_definitions(test_system_shard PRIVATE KAIROS_TEST_FASTDDS=1)
+endif()
+add_dependencies(test_system_shard kairos kairos-sim kairos-agent kairos-planner)
+kairos_warnings(test_system_shard)
+gtest_discover_tests(test_system_shard PROPERTIES LABELS system TIMEOUT 600)

@@ -2,7 +2,7 @@
 //
 //   kairos-sim --scenario F --agents N [--seed S] [--mode lockstep|realtime] [--rate R]
 //              [--dds V] [--domain D] --out DIR [--start-timeout-s 60] [--step-timeout-ms 2000] [--log-hz H]
-//              [--playout-steps N]
+//              [--playout-steps N] [--shard S/M]
 //
 // Writes DIR/trajectory.csv and DIR/metrics.json. Exit codes: 0 success,
 // 1 a success criterion failed or a vehicle was lost, 2 middleware / start
@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   using namespace kairos;
   node::mark_process_start();
   CLI::App app{"kairos-sim: the quadrotor plant (rigid bodies, disturbance, sensors) over DDS", "kairos-sim"};
-  std::string scenario_path, seed_text, mode = "lockstep";
+  std::string scenario_path, seed_text, shard_text, mode = "lockstep";
   std::size_t agents = 0;
   node::DdsFlags dds_flags;
   sim_node::SimOptions o;
@@ -46,7 +46,19 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 10000));
   app.add_option("--log-hz", o.log_hz, "trajectory.csv rows per simulated second (default: the scenario's, thinned for N > 16)")
       ->check(node::finite_positive());
+  app.add_option("--shard", shard_text,
+                 "S/M: this sim is shard S of M and integrates only vehicles i = S (mod M) (kairos run --sims M starts "
+                 "all M; docs/distributed.md, \"Sharded sim\"); default 0/1: every vehicle");
   if (const int rc = node::parse_cli(app, argc, argv); rc >= 0) return rc;
+  if (!shard_text.empty()) {
+    std::string why;
+    if (!sim_node::parse_shard(shard_text, agents, o.shard, why)) {
+      for (char& ch : why)  // one line whatever the user typed
+        if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
+      std::fprintf(stderr, "kairos-sim: %s\n", why.c_str());
+      return node::kExitUsage;
+    }
+  }
   const auto& stop = node::install_stop_handlers();
   try {
     o.scenario = scenario::load_sim(scenario_path);

@@ -38,12 +38,14 @@ loss::LossPolicy loss_policy(int step_timeout_ms) {
 SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop)
     : o_(std::move(o)),
       stop_(stop),
-      n_(o_.agents),
+      ids_(shard_ids(o_.shard, o_.agents)),
+      n_(ids_.size()),
       steps_(scenario::last_step(o_.scenario)),
       step_timeout_ns_(static_cast<std::int64_t>(o_.step_timeout_ms) * 1'000'000),
-      initial_(scenario::initial_states(o_.scenario, n_, o_.seed)),
-      world_(std::make_unique<world::World>(scenario::world_config(o_.scenario, initial_, o_.seed))),
-      transport_(o_.vendor, o_.domain, n_, o_.scenario.dt_s, envelope_for(o_.scenario.airframe), o_.playout_steps, o_.security),
+      initial_(scenario::initial_states(o_.scenario, o_.agents, o_.seed)),
+      world_(std::make_unique<world::World>(shard_world(scenario::world_config(o_.scenario, initial_, o_.seed), ids_))),
+      transport_(o_.vendor, o_.domain, o_.agents, o_.scenario.dt_s, envelope_for(o_.scenario.airframe), o_.playout_steps,
+                 o_.security, o_.shard),
       detector_(n_, loss_policy(o_.step_timeout_ms)),
       stats_(n_, !o_.latency_out.empty(), static_cast<std::size_t>(steps_ + 1) * n_),
       commands_(n_),
@@ -69,14 +71,14 @@ void SimNode::detect_locked(std::uint64_t k, std::int64_t now_ns) {
                    "kairos-sim: [%.3f s] vehicle %zu: its agent sent a non-finite or out-of-envelope command (|thrust| > "
                    "%g N or |torque| > %g N m); rejected, never integrated, the step waits for a valid one (counted in "
                    "rejected_commands)\n",
-                   node::uptime_s(), i, envelope_.thrust_bound_n, envelope_.torque_bound_nm);
+                   node::uptime_s(), static_cast<std::size_t>(ids_[i]), envelope_.thrust_bound_n, envelope_.torque_bound_nm);
     }
     if (sl.foreign > 0 && !foreign_logged_[i]) {
       foreign_logged_[i] = 1;
       std::fprintf(stderr,
                    "kairos-sim: [%.3f s] vehicle %zu: commands from a writer that is not its agent (another participant "
                    "on domain %d); ignored (counted in foreign_commands)\n",
-                   node::uptime_s(), i, o_.domain);
+                   node::uptime_s(), static_cast<std::size_t>(ids_[i]), o_.domain);
     }
   }
   static_assert(Transport::kNever == loss::LossDetector::kNever, "one 'never' on both sides");
@@ -96,7 +98,7 @@ void SimNode::detect_locked(std::uint64_t k, std::int64_t now_ns) {
     v.lost_at_s = static_cast<double>(k) * o_.scenario.dt_s;
     std::fprintf(stderr,
                  "kairos-sim: [%.3f s] vehicle %zu LOST at t = %.3f s (step %llu): %s; motors stopped, the run goes on\n",
-                 node::uptime_s(), l.vehicle, v.lost_at_s, static_cast<unsigned long long>(k), v.reason.c_str());
+                 node::uptime_s(), static_cast<std::size_t>(ids_[l.vehicle]), v.lost_at_s, static_cast<unsigned long long>(k), v.reason.c_str());
   }
 }
 
@@ -116,7 +118,7 @@ void SimNode::collect_locked(std::uint64_t k) {
     }
     if (sl.cmd.step != last_used_[i]) {
       last_used_[i] = sl.cmd.step;
-      stats_.round_trip(sl.cmd.step, i, sl.recv_ns - sl.cmd.state_stamp_ns);
+      stats_.round_trip(sl.cmd.step, ids_[i], sl.recv_ns - sl.cmd.state_stamp_ns);
     }
     commands_[i] = wire::from_msg(sl.cmd);
     if (hold) {  // zero-order hold of the newest command
@@ -148,7 +150,7 @@ void SimNode::collect_playout_locked(std::uint64_t k, std::size_t i, const Comma
   }
   if (sl.has && sl.cmd.step != last_used_[i]) {
     last_used_[i] = sl.cmd.step;
-    stats_.round_trip(sl.cmd.step, i, sl.recv_ns - sl.cmd.state_stamp_ns);
+    stats_.round_trip(sl.cmd.step, ids_[i], sl.recv_ns - sl.cmd.state_stamp_ns);
   }
   commands_[i] = wire::from_msg(*c);
   if (hold) {
@@ -260,7 +262,7 @@ int SimNode::run() {
   record::RunInfo info;
   info.scenario = s.name;
   info.seed = o_.seed;
-  info.agents = n_;
+  info.agents = o_.agents;
   info.mode = o_.mode == Mode::kLockstep ? "lockstep" : "realtime";
   info.dds = dds::to_string(o_.vendor);
   info.safety_distance_m = s.mission == scenario::MissionType::kCatch ? s.catch_mission.safety_distance_m : 0.0;
@@ -273,8 +275,9 @@ int SimNode::run() {
   }
 
   std::vector<dds::msg::Plan> plans;
-  for (std::size_t i = 0; i < n_; ++i) truth_[i] = world_->truth(i);
-  if (const int rc = transport_.start(truth_, o_.start_timeout_s, stop_, plans); rc >= 0) {
+  std::vector<core::VehicleState> initial_truth = initial_;  // what world_->truth(i) is at step 0, for every vehicle
+  for (core::VehicleState& x : initial_truth) x.q_wb.normalize();
+  if (const int rc = transport_.start(initial_truth, o_.start_timeout_s, stop_, plans); rc >= 0) {
     if (rc == node::kExitInterrupted) {
       info.exit_reason = record::ExitReason::kInterrupted;
       info.failure = "interrupted before the start";
@@ -294,8 +297,9 @@ int SimNode::run() {
   }
   record::RecorderOptions ro;
   ro.csv_path = o_.out_dir + "/trajectory.csv";
-  ro.log_every = scenario::log_every(s, o_.log_hz, n_);
+  ro.log_every = scenario::log_every(s, o_.log_hz, o_.agents);  // the swarm's: every shard logs the same steps
   ro.dt_s = s.dt_s;
+  if (o_.shard.count > 1) ro.positions_path = o_.out_dir + "/" + kPositionsFile;
   recorder_ = std::make_unique<record::Recorder>(vplans, ro);
   std::fprintf(stderr, "kairos-sim: %zu agent(s) ready after %.2f s; flying %s (%s, domain %d)\n", n_, time_to_start_s,
                info.mode.c_str(), info.dds.c_str(), o_.domain);
@@ -321,12 +325,17 @@ int SimNode::run() {
   }
   counts_lock.unlock();
   m.transport = stats_.summary(time_to_start_s, o_.mode == Mode::kRealtime, o_.rate);
+  if (m.transport->realtime) m.transport->realtime->vehicle_age = by_id(m.transport->realtime->vehicle_age, ids_, o_.agents);
   info.wall_s = wall_s;
   info.exit_reason = exit_reason;
   const bool completed = exit_reason == record::ExitReason::kCompleted;
   std::string why;
-  info.success = completed && record::meets(m, s.success, &why);
+  info.success = completed && record::meets(m, shard_criteria(s.success, o_.shard), &why);
   info.failure = completed ? why : "interrupted before the end";
+  if (o_.shard.count > 1) {
+    info.shard = shard_info(o_.shard, m, s.success);
+    info.shard->dt_s = s.dt_s;
+  }
   record::write_metrics_json(metrics_path, info, m);
   if (!o_.latency_out.empty() && !stats_.write_latency_csv(o_.latency_out))  // kairos-bench latency record (lockstep)
     std::fprintf(stderr, "kairos-sim: cannot write --latency-out %s\n", o_.latency_out.c_str());
@@ -338,7 +347,8 @@ int SimNode::run() {
     std::this_thread::sleep_for(5ms);
   }
 
-  std::printf("kairos-sim: %s, %zu vehicle(s), %s over %s: %s\n", s.name.c_str(), n_, info.mode.c_str(), info.dds.c_str(),
+  std::printf("kairos-sim: %s, %zu vehicle(s)%s, %s over %s: %s\n", s.name.c_str(), n_,
+              o_.shard.count > 1 ? (" (shard " + std::to_string(o_.shard.index) + "/" + std::to_string(o_.shard.count) + ")").c_str() : "", info.mode.c_str(), info.dds.c_str(),
               info.success ? "success" : ("FAILED: " + info.failure).c_str());
   for (const auto& v : m.vehicles) {
     if (v.id >= 8 && n_ > 10) continue;

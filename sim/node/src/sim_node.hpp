@@ -20,6 +20,7 @@
 #include "kairos/record/recorder.hpp"
 #include "kairos/scenario/sim.hpp"
 #include "kairos/world/world.hpp"
+#include "shard.hpp"
 #include "transport.hpp"
 #include "transport_stats.hpp"
 
@@ -45,6 +46,10 @@ struct SimOptions {
   /// number). 0: lockstep integrates state k's answer, real time the newest.
   std::uint64_t playout_steps = 0;
   std::string latency_out;  ///< lockstep: CSV step,vehicle,rtt_ns of every answered vehicle-step (kairos-bench)
+  /// --shard S/M: integrate only vehicles i = S (mod M) of the `agents`
+  /// (shard.hpp); metrics.json then holds those vehicles and a "shard"
+  /// object, and positions.bin the true positions for the launcher's merge.
+  ShardSpec shard;
 };
 
 class SimNode {
@@ -80,12 +85,13 @@ class SimNode {
 
   SimOptions o_;
   const std::atomic<bool>& stop_;
-  std::size_t n_ = 0;
+  std::vector<std::uint32_t> ids_;  // vehicle id of each local index (all of them unless sharded)
+  std::size_t n_ = 0;               // vehicles of this sim
   std::uint64_t steps_ = 0;
   std::uint64_t k_tb_ = 0;
   std::int64_t step_timeout_ns_ = 0;
 
-  std::vector<core::VehicleState> initial_;
+  std::vector<core::VehicleState> initial_;  // the whole swarm's (the plan and the start handshake need every one)
   std::unique_ptr<world::World> world_;
   std::unique_ptr<record::Recorder> recorder_;
   Transport transport_;

@@ -14,7 +14,7 @@ namespace msg = dds::msg;
 using namespace std::chrono_literals;
 
 namespace {
-std::string id_list(const std::vector<std::size_t>& ids) {
+std::string id_list(const std::vector<std::uint32_t>& ids) {
   std::string s;
   for (std::size_t i = 0; i < ids.size(); ++i) {
     if (i == 8 && ids.size() > 10) return s + ", ... (" + std::to_string(ids.size()) + " in all)";
@@ -34,8 +34,19 @@ const char* phase_name(std::uint8_t p) {
 }  // namespace
 
 Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
-                     std::uint64_t playout_steps, const dds::Security& security)
-    : n_(vehicles), domain_(domain), dt_s_(dt_s), envelope_(envelope), slots_(vehicles), agents_(vehicles), awaiting_(vehicles, 0) {
+                     std::uint64_t playout_steps, const dds::Security& security, const ShardSpec& shard)
+    : shard_(shard),
+      n_total_(vehicles),
+      ids_(shard_ids(shard, vehicles)),
+      local_(vehicles, kNotOurs),
+      n_(ids_.size()),
+      domain_(domain),
+      dt_s_(dt_s),
+      envelope_(envelope),
+      slots_(n_),
+      agents_(n_),
+      awaiting_(n_, 0) {
+  for (std::size_t i = 0; i < n_; ++i) local_[ids_[i]] = i;
   if (playout_steps > 0)
     for (auto& sl : slots_) sl.playout.resize(playout_steps + kPlayoutSlack);
   dds::ParticipantOptions po;
@@ -48,7 +59,7 @@ Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, doubl
   state_w_.reserve(n_);
   cmd_r_.reserve(n_);  // never reallocated: the listeners below index into it
   for (std::size_t i = 0; i < n_; ++i) {
-    const auto id = static_cast<std::uint32_t>(i);
+    const std::uint32_t id = ids_[i];
     state_w_.push_back(dds::topics::vehicle_state(id).writer(*p_));
     // With a playout the command reader is best effort (the Swarm profile: keep-last 1, volatile; it matches
     // the agents' reliable writers): a reliable reader holds every later command back until a lost one is
@@ -65,7 +76,7 @@ Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, doubl
         std::lock_guard<std::mutex> l(mu_);
         dds::SampleInfo from;
         while (auto c = cmd_r_[i].take_one(from)) {
-          if (offer(slots_[i], static_cast<std::uint32_t>(i), *c, from, envelope_, dds::monotonic_ns()) != Offer::kAnswer)
+          if (offer(slots_[i], ids_[i], *c, from, envelope_, dds::monotonic_ns()) != Offer::kAnswer)
             continue;
           if (c->step == awaited_step_ && awaiting_[i]) {
             awaiting_[i] = 0;
@@ -80,14 +91,15 @@ Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, doubl
     std::lock_guard<std::mutex> l(mu_);
     dds::SampleInfo from;
     while (auto st = status_r_.take_one(from)) {
-      if (st->id >= n_) continue;
-      AgentSeen& a = agents_[st->id];
+      if (st->id >= n_total_ || local_[st->id] == kNotOurs) continue;  // not a vehicle of this shard
+      const std::size_t i = local_[st->id];
+      AgentSeen& a = agents_[i];
       // Pinned: another participant's status for this id (a second agent
       // with the same id, or a foreign process) changes nothing.
       if (a.writer.known() && !a.writer.same_participant(from)) continue;
       if (!a.writer.known() && st->phase == msg::AgentStatus::kFlying && from.known()) {
         a.writer = from;
-        slots_[st->id].agent = from;
+        slots_[i].agent = from;
       }
       a.seen = true;
       a.phase = st->phase;
@@ -133,59 +145,62 @@ void Transport::wait(std::unique_lock<std::mutex>& l, std::int64_t timeout_ns) {
 
 void Transport::publish_swarm(std::uint64_t k, const std::vector<core::VehicleState>& truth, const std::vector<char>& live) {
   const double t = static_cast<double>(k) * dt_s_;
-  const std::size_t chunks = wire::swarm_chunks(n_);
-  for (std::size_t c = 0; c < chunks; ++c) swarm_w_.write(wire::to_swarm_chunk(static_cast<std::uint32_t>(c), k, t, truth, live));
+  for (const msg::SwarmState& m : shard_swarm(shard_, n_total_, ids_, k, t, truth, live)) swarm_w_.write(m);
 }
 
 void Transport::publish_states(std::uint64_t k, const std::vector<core::VehicleState>& measured, const std::vector<char>& to) {
   const double t = static_cast<double>(k) * dt_s_;
   for (std::size_t i = 0; i < n_; ++i)
-    if (to[i]) state_w_[i].write(wire::to_msg(static_cast<std::uint32_t>(i), k, t, measured[i], dds::monotonic_ns()));
+    if (to[i]) state_w_[i].write(wire::to_msg(ids_[i], k, t, measured[i], dds::monotonic_ns()));
 }
 
-int Transport::start(const std::vector<core::VehicleState>& truth, double timeout_s, const std::atomic<bool>& stop,
+int Transport::start(const std::vector<core::VehicleState>& initial_all, double timeout_s, const std::atomic<bool>& stop,
                      std::vector<msg::Plan>& plans) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto deadline = t0 + std::chrono::duration<double>(timeout_s);
   auto next_swarm = t0;
-  const std::vector<char> all(n_, 1);
+  const std::vector<char> all(n_total_, 1);
+  const std::size_t chunks = wire::swarm_chunks(n_total_);
   std::vector<char> have_plan(n_, 0);
   plans.assign(n_, msg::Plan{});
   for (;;) {
     if (stop.load()) return node::kExitInterrupted;
     const auto now = std::chrono::steady_clock::now();
     if (now >= next_swarm) {
-      publish_swarm(0, truth, all);  // the planner plans from exactly these (true) initial states
+      // The planner plans from exactly these (true) initial states: the whole
+      // swarm's, in chunks 0.. (every shard writes the same samples).
+      for (std::size_t c = 0; c < chunks; ++c)
+        swarm_w_.write(wire::to_swarm_chunk(static_cast<std::uint32_t>(c), 0, 0.0, initial_all, all));
       next_swarm += 100ms;
     }
     while (auto pl = plan_r_.take_one()) {
-      if (pl->n_vehicles != n_) {
+      if (pl->n_vehicles != n_total_) {
         std::fprintf(stderr, "kairos-sim: the plan is for %u vehicles but this sim runs --agents %zu (use the same N everywhere)\n",
-                     pl->n_vehicles, n_);
+                     pl->n_vehicles, n_total_);
         return node::kExitUsage;
       }
-      if (pl->vehicle_id < n_) {
-        plans[pl->vehicle_id] = *pl;
-        have_plan[pl->vehicle_id] = 1;
+      if (pl->vehicle_id < n_total_ && local_[pl->vehicle_id] != kNotOurs) {
+        plans[local_[pl->vehicle_id]] = *pl;
+        have_plan[local_[pl->vehicle_id]] = 1;
       }
     }
-    std::vector<std::size_t> no_plan, not_ready, unmatched, failed;
+    std::vector<std::uint32_t> no_plan, not_ready, unmatched, failed;  // vehicle ids
     std::string failed_notes;
     {
       std::lock_guard<std::mutex> l(mu_);
       for (std::size_t i = 0; i < n_; ++i) {
-        if (!have_plan[i]) no_plan.push_back(i);
+        if (!have_plan[i]) no_plan.push_back(ids_[i]);
         const AgentSeen& a = agents_[i];
         if (a.seen && a.phase == msg::AgentStatus::kError) {
-          failed.push_back(i);
-          failed_notes += " [" + std::to_string(i) + ": " + a.note + "]";
+          failed.push_back(ids_[i]);
+          failed_notes += " [" + std::to_string(ids_[i]) + ": " + a.note + "]";
         } else if (!a.seen || a.phase < msg::AgentStatus::kFlying || !a.writer.known()) {
-          not_ready.push_back(i);
+          not_ready.push_back(ids_[i]);
         }
       }
     }
     for (std::size_t i = 0; i < n_; ++i)
-      if (state_w_[i].matched_count() < 1 || cmd_r_[i].matched_count() < 1) unmatched.push_back(i);
+      if (state_w_[i].matched_count() < 1 || cmd_r_[i].matched_count() < 1) unmatched.push_back(ids_[i]);
     if (!failed.empty()) {
       std::fprintf(stderr, "kairos-sim: agent(s) %s reported an error:%s\n", id_list(failed).c_str(), failed_notes.c_str());
       return node::kExitMiddleware;
@@ -198,7 +213,7 @@ int Transport::start(const std::vector<core::VehicleState>& truth, double timeou
         why += " agent(s) not ready:";
         std::lock_guard<std::mutex> l(mu_);
         for (std::size_t j = 0; j < not_ready.size() && j < 10; ++j) {
-          const AgentSeen& a = agents_[not_ready[j]];
+          const AgentSeen& a = agents_[local_[not_ready[j]]];
           why += (j ? ", " : " ") + std::to_string(not_ready[j]) + (a.seen ? std::string(" (") + phase_name(a.phase) + ")" : " (never seen)");
         }
         why += ";";

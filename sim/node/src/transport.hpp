@@ -16,6 +16,7 @@
 #include "kairos/core/state.hpp"
 #include "kairos/dds/dds.hpp"
 #include "command_slot.hpp"
+#include "shard.hpp"
 
 namespace kairos::sim_node {
 
@@ -23,26 +24,33 @@ class Transport {
  public:
   static constexpr std::uint64_t kNoStep = ~0ull;
 
+  /// The endpoints of shard `shard` of a swarm of `vehicles` (shard.hpp;
+  /// {0, 1}: every vehicle). Vehicles are indexed locally 0..ids().size()-1
+  /// everywhere below (slot(i), to[i], ...); ids()[i] is vehicle i's id.
   /// Commands outside `envelope` are rejected (command_slot.hpp).
   /// playout_steps > 0: every slot keeps a playout ring (command_slot.hpp).
   Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
-            std::uint64_t playout_steps = 0, const dds::Security& security = {});
+            std::uint64_t playout_steps = 0, const dds::Security& security = {}, const ShardSpec& shard = {});
   ~Transport();
   Transport(const Transport&) = delete;
   Transport& operator=(const Transport&) = delete;
 
-  /// The start handshake: publishes the initial true states (the planner
-  /// plans from them) until every vehicle has a plan, its agent reports
-  /// flying and its state and command topics are matched. -1 when ready
-  /// (the plans in `plans`, by vehicle id), else the exit code, after a
-  /// one-line reason on stderr.
-  int start(const std::vector<core::VehicleState>& truth, double timeout_s, const std::atomic<bool>& stop,
+  const std::vector<std::uint32_t>& ids() const { return ids_; }
+
+  /// The start handshake: publishes the initial true states of the whole
+  /// swarm (`initial_all`, by id: the planner plans from them; every shard
+  /// sends the same ones) until every vehicle of this shard has a plan, its
+  /// agent reports flying and its state and command topics are matched. -1
+  /// when ready (the plans in `plans`, local index), else the exit code,
+  /// after a one-line reason on stderr.
+  int start(const std::vector<core::VehicleState>& initial_all, double timeout_s, const std::atomic<bool>& stop,
             std::vector<dds::msg::Plan>& plans);
 
   /// State k (measured) to every vehicle i with to[i] set; stamped with the
   /// write time (the round trip is measured against it).
   void publish_states(std::uint64_t k, const std::vector<core::VehicleState>& measured, const std::vector<char>& to);
-  /// True states of step k, live flags per vehicle, in chunks.
+  /// True states of step k of this shard's vehicles, live flags per vehicle,
+  /// in chunks (shard_swarm).
   void publish_swarm(std::uint64_t k, const std::vector<core::VehicleState>& truth, const std::vector<char>& live);
 
   // --- guarded by mutex(): the listeners fill these ---
@@ -74,6 +82,11 @@ class Transport {
     dds::SampleInfo writer{};
   };
 
+  ShardSpec shard_;
+  std::size_t n_total_;
+  std::vector<std::uint32_t> ids_;
+  std::vector<std::size_t> local_;  // vehicle id -> local index (kNotOurs: another shard's)
+  static constexpr std::size_t kNotOurs = ~std::size_t{0};
   std::size_t n_;
   int domain_;
   double dt_s_;

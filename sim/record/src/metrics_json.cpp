@@ -92,6 +92,13 @@ void write_metrics_json(const std::string& path, const RunInfo& info, const RunM
   }
   j["vehicles"] = vs;
   if (m.transport) put_transport(j, *m.transport);
+  if (info.shard)
+    j["shard"] = {{"index", info.shard->index},
+                  {"count", info.shard->count},
+                  {"positions", info.shard->positions},
+                  {"dt_s", info.shard->dt_s},
+                  {"separation_criterion_m", info.shard->safety_distance_m},
+                  {"failure_vehicle", info.shard->failure_vehicle >= 0 ? nlohmann::json(info.shard->failure_vehicle) : nlohmann::json(nullptr)}};
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp);

@@ -68,11 +68,17 @@ Recorder::Recorder(std::vector<plan::VehiclePlan> plans, const RecorderOptions& 
     if (!csv_) throw std::runtime_error("cannot write " + options_.csv_path + " (check that the run directory is writable)");
     buffer_ = kHeader;
   }
+  if (!options_.positions_path.empty()) {
+    positions_ = std::fopen(options_.positions_path.c_str(), "wb");
+    if (!positions_)
+      throw std::runtime_error("cannot write " + options_.positions_path + " (check that the run directory is writable)");
+  }
 }
 
 Recorder::~Recorder() {
   flush();
   if (csv_) std::fclose(csv_);
+  if (positions_) std::fclose(positions_);
 }
 
 void Recorder::flush() {
@@ -81,24 +87,40 @@ void Recorder::flush() {
     std::fflush(csv_);
     buffer_.clear();
   }
+  if (positions_ && !positions_buffer_.empty()) {
+    std::fwrite(positions_buffer_.data(), sizeof(double), positions_buffer_.size(), positions_);
+    std::fflush(positions_);
+    positions_buffer_.clear();
+  }
+}
+
+double min_pairwise_distance(const std::vector<Eigen::Vector3d>& p, double below,
+                             std::vector<std::pair<double, std::size_t>>& sweep) {
+  const std::size_t n = p.size();
+  double best = below;
+  if (n <= 16) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) best = std::min(best, (p[i] - p[j]).norm());
+  } else {
+    // Sweep and prune along x: only pairs closer in x than the best so far.
+    sweep.resize(n);
+    for (std::size_t i = 0; i < n; ++i) sweep[i] = {p[i].x(), i};
+    std::sort(sweep.begin(), sweep.end());
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n && sweep[b].first - sweep[a].first < best; ++b)
+        best = std::min(best, (p[sweep[a].second] - p[sweep[b].second]).norm());
+  }
+  return best;
 }
 
 void Recorder::update_separation(std::uint64_t k, const std::vector<core::VehicleState>& truth) {
   const std::size_t n = truth.size();
+  p_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) p_[i] = truth[i].p_w;
+  if (positions_)
+    for (const Eigen::Vector3d& x : p_) positions_buffer_.insert(positions_buffer_.end(), {x.x(), x.y(), x.z()});
   if (n < 2) return;
-  double best = metrics_.min_separation_m;
-  if (n <= 16) {
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = i + 1; j < n; ++j) best = std::min(best, (truth[i].p_w - truth[j].p_w).norm());
-  } else {
-    // Sweep and prune along x: only pairs closer in x than the best so far.
-    sweep_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) sweep_[i] = {truth[i].p_w.x(), i};
-    std::sort(sweep_.begin(), sweep_.end());
-    for (std::size_t a = 0; a < n; ++a)
-      for (std::size_t b = a + 1; b < n && sweep_[b].first - sweep_[a].first < best; ++b)
-        best = std::min(best, (truth[sweep_[a].second].p_w - truth[sweep_[b].second].p_w).norm());
-  }
+  const double best = min_pairwise_distance(p_, metrics_.min_separation_m, sweep_);
   if (best < metrics_.min_separation_m) {
     metrics_.min_separation_m = best;
     metrics_.min_separation_t_s = static_cast<double>(k) * options_.dt_s;
@@ -179,7 +201,7 @@ void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& tr
   update_separation(k, truth);
   metrics_.steps = k + 1;
   metrics_.sim_s = t;
-  if (buffer_.size() > (1u << 20)) flush();
+  if (buffer_.size() > (1u << 20) || positions_buffer_.size() > (1u << 17)) flush();
 }
 
 RunMetrics Recorder::finish() {
@@ -210,9 +232,16 @@ bool meets(const RunMetrics& m, const SuccessCriteria& c, std::string* why) {
     if (v.full_flips < c.min_full_flips)
       return fail(who + std::to_string(v.full_flips) + " full flips, fewer than " + std::to_string(c.min_full_flips));
   }
-  if (m.vehicles.size() > 1 && !(m.min_separation_m >= c.safety_distance_m))
-    return fail("min separation " + std::to_string(m.min_separation_m) + " m below the safety distance");
+  if (!meets_separation(m.vehicles.size(), m.min_separation_m, c.safety_distance_m, why)) return false;
   if (why) why->clear();
+  return true;
+}
+
+bool meets_separation(std::size_t n, double min_separation_m, double safety_distance_m, std::string* why) {
+  if (n > 1 && !(min_separation_m >= safety_distance_m)) {
+    if (why) *why = "min separation " + std::to_string(min_separation_m) + " m below the safety distance";
+    return false;
+  }
   return true;
 }
 

@@ -6,11 +6,12 @@ namespace kairos::world {
 
 World::World(const WorldConfig& c) : dt_(c.dt_s) {
   if (!(c.dt_s > 0.0)) throw std::invalid_argument("world: dt must be positive");
+  if (!c.ids.empty() && c.ids.size() != c.vehicles.size()) throw std::invalid_argument("world: one id per vehicle needed");
   bodies_.reserve(c.vehicles.size());
   sensors_.reserve(c.vehicles.size());
   for (std::size_t i = 0; i < c.vehicles.size(); ++i) {
     bodies_.emplace_back(c.vehicles[i].airframe, c.disturbance, c.vehicles[i].initial);
-    sensors_.emplace_back(c.noise, c.seed, static_cast<std::uint32_t>(i));
+    sensors_.emplace_back(c.noise, c.seed, c.ids.empty() ? static_cast<std::uint32_t>(i) : c.ids[i]);
   }
   measured_.resize(bodies_.size());
   applied_.resize(bodies_.size());

@@ -2,6 +2,7 @@
 // contract: keep them, add new ones freely.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "kairos/record/recorder.hpp"
@@ -15,6 +16,16 @@ enum class ExitReason {
 };
 /// The metrics.json spelling: "completed", "interrupted".
 const char* to_string(ExitReason r);
+
+/// A sharded sim's part of the run (kairos-sim --shard S/M): metrics.json
+/// gets a "shard" object, which the launcher's merge reads and drops.
+struct ShardInfo {
+  std::size_t index = 0, count = 1;
+  std::string positions;     ///< the positions file, relative to the run directory
+  long failure_vehicle = -1;  ///< id of the first vehicle failing the criteria (-1: none)
+  double dt_s = 0.0;              ///< the step (min_separation_t_s = step * dt_s)
+  double safety_distance_m = 0.0;  ///< the criterion the swarm's min separation must meet (0: none)
+};
 
 struct RunInfo {
   std::string scenario;
@@ -30,6 +41,7 @@ struct RunInfo {
   bool success = false;
   std::string failure;  ///< why success is false ("" when it is true)
   ExitReason exit_reason = ExitReason::kCompleted;
+  std::optional<ShardInfo> shard;
 };
 
 /// Writes metrics.json (atomically: a temporary file renamed into place).

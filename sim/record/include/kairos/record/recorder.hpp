@@ -78,6 +78,11 @@ struct RunMetrics {
 
 struct RecorderOptions {
   std::string csv_path;           ///< empty: no CSV
+  /// Non-empty: every step's true positions, as raw doubles p_x p_y p_z per
+  /// vehicle (in plan order) per step, bit-exact. A sharded sim writes it so
+  /// that the launcher computes the swarm's min separation (pairs across
+  /// shards) exactly as one sim does (launch/src/shards.hpp).
+  std::string positions_path;
   std::uint64_t log_every = 1;    ///< write every n-th step
   double dt_s = 1e-3;
 };
@@ -120,6 +125,9 @@ class Recorder {
   RecorderOptions options_;
   std::FILE* csv_ = nullptr;
   std::string buffer_;
+  std::FILE* positions_ = nullptr;
+  std::vector<double> positions_buffer_;
+  std::vector<Eigen::Vector3d> p_;  // this step's true positions
   RunMetrics metrics_;
   std::vector<Acc> acc_;
   std::vector<std::pair<double, std::size_t>> sweep_;
@@ -131,5 +139,13 @@ Eigen::Vector3d ideal_thrust_axis(const plan::RefSample& ref);
 
 /// True when every vehicle meets the criteria and nobody diverged or was lost.
 bool meets(const RunMetrics& m, const SuccessCriteria& c, std::string* why = nullptr);
+/// The separation part of meets(): a swarm of n > 1 keeps min_separation_m >= safety_distance_m.
+bool meets_separation(std::size_t n, double min_separation_m, double safety_distance_m, std::string* why = nullptr);
+
+/// min(below, the smallest distance between two of `p`): exact (every pair
+/// closer than `below` is measured), so the same for any order of `p`.
+/// `scratch` is reused across calls.
+double min_pairwise_distance(const std::vector<Eigen::Vector3d>& p, double below,
+                             std::vector<std::pair<double, std::size_t>>& scratch);
 
 }  // namespace kairos::record

@@ -24,6 +24,9 @@ struct WorldConfig {
   dynamics::DisturbanceParams disturbance;
   dynamics::NoiseParams noise;
   std::vector<VehicleSetup> vehicles;
+  /// Vehicle id of each entry, which seeds its sensor noise (a sharded sim
+  /// flies a subset of the swarm: sim/node/src/shard.hpp); empty: 0..n-1.
+  std::vector<std::uint32_t> ids;
 };
 
 /// Per-vehicle counters of commands the world refused or replaced.
