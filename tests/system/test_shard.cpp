@@ -19,7 +19,7 @@ namespace {
 const std::string kBin = KAIROS_BIN;
 const std::string kSimBin = KAIROS_SIM_BIN;
 const std::string kScenario = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
-constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;  // 3 ids, reserved by tests/system/CMakeLists.txt
+constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;  // 4 ids, reserved by tests/system/CMakeLists.txt
 
 struct Run {
   kairos::test::ProcessResult proc;
@@ -60,15 +60,11 @@ std::set<int> ids_in(const std::string& csv) {
   return ids;
 }
 
-const Run& one_sim() {
-  static const Run r = lockstep("shard-ref", "cyclone", 1, kDomainBase + 0);
-  return r;
-}
-
+// The same run with one sim and with two, on one vendor (domains domain, domain + 1).
 void two_sims_equal_one(const std::string& vendor, int domain) {
-  const Run& ref = one_sim();
+  const Run ref = lockstep("shard1-" + vendor, vendor, 1, domain);
   ASSERT_EQ(ref.proc.exit_code, 0) << ref.proc.output;
-  const Run r = lockstep("shard2-" + vendor, vendor, 2, domain);
+  const Run r = lockstep("shard2-" + vendor, vendor, 2, domain + 1);
   ASSERT_EQ(r.proc.exit_code, 0) << r.proc.output;
   // Two sims really flew: shard S's own files hold only its vehicles.
   EXPECT_EQ(ids_in(read_file(r.dir + "/shards/0/trajectory.csv")), (std::set<int>{0, 2}));
@@ -98,7 +94,7 @@ void expect_usage_error(const std::vector<std::string>& argv, const std::string&
 }
 }  // namespace
 
-TEST(Shard, TwoCycloneSimsInLockstepGiveTheOneSimRunByteForByte) { two_sims_equal_one("cyclone", kDomainBase + 1); }
+TEST(Shard, TwoCycloneSimsInLockstepGiveTheOneSimRunByteForByte) { two_sims_equal_one("cyclone", kDomainBase + 0); }
 
 #if KAIROS_TEST_FASTDDS
 TEST(Shard, TwoFastDdsSimsInLockstepGiveTheOneSimRunByteForByte) { two_sims_equal_one("fastdds", kDomainBase + 2); }
