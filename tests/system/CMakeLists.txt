@@ -71,11 +71,12 @@ add_dependencies(test_system_controller_lee kairos kairos-sim kairos-agent kairo
 kairos_warnings(test_system_controller_lee)
 gtest_discover_tests(test_system_controller_lee PROPERTIES LABELS system TIMEOUT 300)
 
-# The sharded sim: kairos run --sims 2 equals --sims 1 (Cyclone and Fast DDS), bad shard specs.
+# The sharded sim: kairos run --sims 2 equals --sims 1 (Cyclone and Fast DDS), the multi-host
+# procedure (--only sim=S, kairos merge-shards) equals the in-process run, bad shard specs.
 add_executable(test_system_shard test_shard.cpp)
 target_link_libraries(test_system_shard PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(test_system_shard PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-kairos_reserve_domains(_shard_domains 4)
+kairos_reserve_domains(_shard_domains 5)
 target_compile_definitions(test_system_shard PRIVATE KAIROS_TEST_DOMAIN_BASE=${_shard_domains} KAIROS_BIN="$<TARGET_FILE:kairos>"
                            KAIROS_SIM_BIN="$<TARGET_FILE:kairos-sim>" KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 if(TARGET kairos_dds_fastdds)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "process.hpp"
 
@@ -19,7 +20,7 @@ namespace {
 const std::string kBin = KAIROS_BIN;
 const std::string kSimBin = KAIROS_SIM_BIN;
 const std::string kScenario = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
-constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;  // 4 ids, reserved by tests/system/CMakeLists.txt
+constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;  // 5 ids, reserved by tests/system/CMakeLists.txt
 
 struct Run {
   kairos::test::ProcessResult proc;
@@ -99,6 +100,45 @@ TEST(Shard, TwoCycloneSimsInLockstepGiveTheOneSimRunByteForByte) { two_sims_equa
 #if KAIROS_TEST_FASTDDS
 TEST(Shard, TwoFastDdsSimsInLockstepGiveTheOneSimRunByteForByte) { two_sims_equal_one("fastdds", kDomainBase + 2); }
 #endif
+
+// docs/distributed.md's multi-host procedure on one machine: each "host" runs
+// its shard with --only sim=S, the shards' directories are gathered and
+// `kairos merge-shards` writes the in-process run's trajectory.csv.
+TEST(Shard, TheMultiHostProcedureMergesIntoTheInProcessRun) {
+  const std::string a = fresh_dir("shard-host-a"), b = fresh_dir("shard-host-b"), in = fresh_dir("shard-inprocess"),
+                    run = fresh_dir("shard-merged");
+  const auto ref = run_process({kBin, "run", kScenario, "--agents", "4", "--inprocess", "--no-plot", "--out", in},
+                               std::chrono::seconds(120));
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  const std::string domain = std::to_string(kDomainBase + 4);
+  kairos::test::ProcessResult host_a;
+  std::thread t([&] {
+    host_a = run_process({kBin, "run", kScenario, "--agents", "4", "--sims", "2", "--only", "sim=0,planner,agents=0-1",
+                          "--domain", domain, "--no-plot", "--out", a},
+                         std::chrono::seconds(300));
+  });
+  const auto host_b = run_process({kBin, "run", kScenario, "--agents", "4", "--sims", "2", "--only", "sim=1,agents=2-3",
+                                   "--domain", domain, "--no-plot", "--out", b},
+                                  std::chrono::seconds(300));
+  t.join();
+  ASSERT_EQ(host_a.exit_code, 0) << host_a.output;
+  ASSERT_EQ(host_b.exit_code, 0) << host_b.output;
+  EXPECT_NE(host_a.output.find("kairos merge-shards"), std::string::npos) << host_a.output;
+  const std::string gather = "mkdir -p '" + run + "/shards' && cp -r '" + a + "/shards/0' '" + b + "/shards/1' '" + run + "/shards/'";
+  ASSERT_EQ(std::system(gather.c_str()), 0);
+  const auto merge = run_process({kBin, "merge-shards", run}, std::chrono::seconds(60));
+  ASSERT_EQ(merge.exit_code, 0) << merge.output;
+  const std::string csv = read_file(run + "/trajectory.csv");
+  ASSERT_GT(csv.size(), 1000000u);
+  EXPECT_TRUE(csv == read_file(in + "/trajectory.csv")) << "the merged trajectory.csv differs from the in-process run's";
+  EXPECT_EQ(read_json(run + "/metrics.json")["min_separation_m"], read_json(in + "/metrics.json")["min_separation_m"]);
+  // A shard missing: one line naming it, exit 3.
+  ASSERT_EQ(std::system(("rm -rf '" + run + "/shards/1'").c_str()), 0);
+  const auto partial = run_process({kBin, "merge-shards", run}, std::chrono::seconds(60));
+  EXPECT_EQ(partial.exit_code, 3) << partial.output;
+  EXPECT_NE(partial.output.find("no metrics.json of shard 1"), std::string::npos) << partial.output;
+  EXPECT_EQ(std::count(partial.output.begin(), partial.output.end(), '\n'), 1) << partial.output;
+}
 
 TEST(Shard, ABadShardSpecIsOneLineAndExit3) {
   const std::string out = fresh_dir("shard-bad");

@@ -105,6 +105,10 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
   auto last_sample = std::chrono::steady_clock::now();
   bool ended = false;
   std::uint64_t last_step_seen = 0;
+  // Ended once every vehicle was seen at the last step: sharded sims
+  // (kairos-sim --shard) each send their own vehicles and finish apart.
+  std::vector<char> at_end(n, 0);
+  std::size_t at_end_count = 0;
   while (!ended) {
     if (stop.load()) {
       end_reason = "interrupted";
@@ -122,6 +126,10 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
       for (std::size_t j = 0, count = wire::swarm_count(*sw); j < count; ++j) {
         const msg::SwarmVehicle& v = sw->vehicles[j];
         if (v.id >= n) continue;
+        if (sw->step >= steps && !at_end[v.id]) {
+          at_end[v.id] = 1;
+          ++at_end_count;
+        }
         Arrival& a = arr[v.id];
         const auto dist = [&](std::uint64_t st) { return st > k_tb ? st - k_tb : k_tb - st; };
         if (!a.seen || dist(sw->step) < dist(a.step)) {
@@ -132,7 +140,7 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
           a.error_m = (pos - plans.vehicles[v.id].contact_w).norm();
         }
       }
-      if (sw->step >= steps) ended = true;
+      if (at_end_count == n) ended = true;
     }
   }
 
