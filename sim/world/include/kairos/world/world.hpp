@@ -26,6 +26,9 @@ struct WorldConfig {
   dynamics::NoiseParams noise;
   std::vector<VehicleSetup> vehicles;
   TargetConfig target;  ///< the catch's balloon (disabled: none)
+  /// Vehicle id of each entry, which seeds its sensor noise (a sharded sim
+  /// flies a subset of the swarm: sim/node/src/shard.hpp); empty: 0..n-1.
+  std::vector<std::uint32_t> ids;
 };
 
 /// Per-vehicle counters of commands the world refused or replaced.
