@@ -394,7 +394,7 @@ TEST(KairosCdr, LayoutsFollowXcdr1Alignment) {
   msg::AgentStatus st;
   st.set_note("hi");
   to_cdr(st, b);
-  EXPECT_EQ(b.size(), 4u + 84u);  // u32, u8, pad 3, u64, u32, char[64]
+  EXPECT_EQ(b.size(), 4u + 104u);  // u32, u8, pad 3, u64, u32, char[64], u32, double, i64
   EXPECT_EQ(b[4 + 20], 'h');
 
   msg::Plan p;

@@ -64,6 +64,7 @@ record::VehicleMetrics vehicle_sample(std::uint32_t id) {
   v.missing_commands = 22 + id;
   v.rejected_commands = 33 + id;
   v.foreign_commands = 44 + id;
+  v.states_published = 12001 + id;
   v.lost = id == 1;
   v.lost_reason = id == 1 ? "agent process exited" : "";
   v.lost_at_s = id == 1 ? 6.5 : -1.0;
@@ -90,7 +91,7 @@ const std::set<std::string> kVehicleKeys = {
     "id", "initial_error_m", "arrival_error_m", "arrival_ratio", "arrival_attitude_error_deg",
     "rms_error_after_tb_m", "max_error_after_tb_m", "thrust_min_n", "thrust_max_n", "max_tilt_deg", "full_flips",
     "takeoff_drop_m", "diverged", "late_commands", "missing_commands", "rejected_commands", "foreign_commands", "lost", "lost_reason",
-    "lost_at_s", "plan_revisions", "replan_latency_max_s", "removed"};
+    "lost_at_s", "plan_revisions", "replan_latency_max_s", "removed", "states_published"};
 
 std::set<std::string> keys(const nlohmann::json& o) {
   std::set<std::string> k;
@@ -160,6 +161,7 @@ TEST(MetricsJson, VehicleFieldsCarryTheirSourceValuesInOrder) {
     EXPECT_EQ(v["missing_commands"], e.missing_commands);
     EXPECT_EQ(v["rejected_commands"], e.rejected_commands);
     EXPECT_EQ(v["foreign_commands"], e.foreign_commands);
+    EXPECT_EQ(v["states_published"], e.states_published);
     EXPECT_EQ(v["lost"], e.lost);
     EXPECT_EQ(v["lost_reason"], e.lost_reason);
   }
