@@ -589,6 +589,80 @@ struct ScaleOptions {
   bool record = false;  ///< also each plain N with --record: real-time factor with/without, file size
 };
 
+// Cumulative kernel counters of one run's processes at one instant (sums over
+// the live sims, resp. agents) and of the network namespace.
+struct FlightSample {
+  double t = 0;
+  std::size_t sims = 0, agents = 0;
+  kb::ProcCounters sim, agent;
+  kb::NetCounters net;
+};
+
+FlightSample flight_sample(const std::vector<pid_t>& sims, const std::vector<pid_t>& agents) {
+  FlightSample s;
+  s.t = kb::mono_s();
+  auto add = [](kb::ProcCounters& sum, const std::vector<pid_t>& pids) {
+    std::size_t live = 0;
+    for (pid_t p : pids) {
+      const kb::ProcCounters c = kb::proc_counters(p);
+      if (!c.ok) continue;
+      ++live;
+      sum.cpu_s += c.cpu_s;
+      sum.voluntary += c.voluntary;
+      sum.involuntary += c.involuntary;
+    }
+    sum.ok = live > 0;
+    return live;
+  };
+  s.sims = add(s.sim, sims);
+  s.agents = add(s.agent, agents);
+  s.net = kb::net_counters();
+  return s;
+}
+
+// What one step of the flight costs, per process kind: the difference of the
+// counters over the last `wall_s` seconds (the sim's flight time, metrics.json)
+// before the last sample at which the sim and all N agents were alive. The
+// samples are 200 ms apart, so the window may reach up to 200 ms into the
+// start handshake; CPU time has the kernel's tick resolution (10 ms). UDP
+// datagrams and lo bytes are the namespace's: the run's own only when it has
+// the namespace to itself (unshare -rn), else they include the host's traffic.
+json flight_costs(const std::vector<FlightSample>& series, int n, double wall_s, double steps) {
+  std::size_t end = series.size();
+  for (std::size_t i = series.size(); i-- > 0;)
+    if (series[i].sims >= 1 && static_cast<int>(series[i].agents) == n) {
+      end = i;
+      break;
+    }
+  if (end == series.size() || wall_s <= 0 || steps <= 0) return nullptr;
+  std::size_t begin = end;
+  while (begin > 0 && series[end].t - series[begin].t < wall_s && series[begin - 1].agents == series[end].agents) --begin;
+  const FlightSample &a = series[begin], &b = series[end];
+  const double window = b.t - a.t;
+  if (window <= 0) return nullptr;
+  // Steps flown in the window (the flight is wall_s long and has `steps` steps).
+  const double k = steps * std::min(1.0, window / wall_s);
+  const double vs = k * n;
+  json j{{"window_s", window}, {"steps_in_window", k}};
+  j["sim_cpu_us_per_step"] = (b.sim.cpu_s - a.sim.cpu_s) / k * 1e6;
+  j["sim_cpu_us_per_vehicle_step"] = (b.sim.cpu_s - a.sim.cpu_s) / vs * 1e6;
+  j["agent_cpu_us_per_vehicle_step"] = (b.agent.cpu_s - a.agent.cpu_s) / vs * 1e6;
+  j["sim_voluntary_cs_per_step"] = static_cast<double>(b.sim.voluntary - a.sim.voluntary) / k;
+  j["sim_involuntary_cs_per_step"] = static_cast<double>(b.sim.involuntary - a.sim.involuntary) / k;
+  j["agent_voluntary_cs_per_vehicle_step"] = static_cast<double>(b.agent.voluntary - a.agent.voluntary) / vs;
+  j["agent_involuntary_cs_per_vehicle_step"] = static_cast<double>(b.agent.involuntary - a.agent.involuntary) / vs;
+  j["cpu_busy_fraction_of_host"] =  // of the whole host: both kinds' CPU over the window on nproc cores
+      ((b.sim.cpu_s - a.sim.cpu_s) + (b.agent.cpu_s - a.agent.cpu_s)) / window /
+      static_cast<double>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  if (a.net.udp_out >= 0 && b.net.udp_out >= 0)
+    j["udp_datagrams_per_step"] = static_cast<double>(b.net.udp_out - a.net.udp_out) / k;
+  if (a.net.lo_tx_bytes >= 0 && b.net.lo_tx_bytes >= 0) {
+    j["lo_bytes_per_step"] = static_cast<double>(b.net.lo_tx_bytes - a.net.lo_tx_bytes) / k;
+    j["lo_packets_per_step"] = static_cast<double>(b.net.lo_tx_packets - a.net.lo_tx_packets) / k;
+  }
+  return j;
+}
+
 // One `kairos run` of N agents; secure with the identities of secure_dir unless it is "".
 json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out,
                  const std::string& secure_dir, bool record = false) {
@@ -607,6 +681,7 @@ json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std
   std::map<pid_t, long> count;
   std::map<pid_t, long> anon_peak_kb, pss_peak_kb;  // private (anonymous) pages; proportional share
   long sim_peak_kb = 0;
+  std::vector<FlightSample> series;  // cumulative counters, for the flight window (flight_costs)
   int sample_no = 0;
   double first_all_agents_s = -1;
   int rc = -1;
@@ -626,7 +701,9 @@ json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std
       if (sample_no % 5 == 0) pss_peak_kb[p] = std::max(pss_peak_kb[p], kb::pss_kb(p));  // smaps_rollup costs more: 1 Hz
     }
     ++sample_no;
-    for (pid_t p : kb::children_named(run.pid(), "kairos-sim")) sim_peak_kb = std::max(sim_peak_kb, kb::vm_rss_kb(p));
+    const auto sims = kb::children_named(run.pid(), "kairos-sim");
+    for (pid_t p : sims) sim_peak_kb = std::max(sim_peak_kb, kb::vm_rss_kb(p));
+    series.push_back(flight_sample(sims, agents));
     const double now = kb::mono_s();
     if (now - t0 > o.point_timeout_s) {
       timed_out = true;
@@ -714,6 +791,7 @@ json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std
   p["discovery_s"] = m.contains("time_to_start_s") ? m["time_to_start_s"] : json(first_all_agents_s);
   p["discovery_note"] = "time_to_start_s of kairos-sim: its start until every agent matched, planned and flying";
   p["max_arrival_error_m"] = std::isfinite(max_err) ? json(max_err) : json(nullptr);
+  p["flight"] = flight_costs(series, n, m.value("wall_s", 0.0), steps);
   p["success"] = all_within && !timed_out;
   p["run_success"] = m.value("success", false);
   return p;

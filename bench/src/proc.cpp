@@ -152,6 +152,72 @@ long vm_rss_kb(pid_t pid) { return kb_line("/proc/" + std::to_string(pid) + "/st
 long status_kb(pid_t pid, const std::string& key) { return kb_line("/proc/" + std::to_string(pid) + "/status", key); }
 long pss_kb(pid_t pid) { return kb_line("/proc/" + std::to_string(pid) + "/smaps_rollup", "Pss"); }
 
+ProcCounters proc_counters(pid_t pid) {
+  ProcCounters c;
+  const std::string dir = "/proc/" + std::to_string(pid);
+  std::ifstream f(dir + "/stat");
+  std::string line;
+  if (!std::getline(f, line)) return c;
+  const auto rp = line.rfind(')');
+  if (rp == std::string::npos) return c;
+  // After "pid (comm) ": state is field 3, utime 14, stime 15.
+  std::istringstream rest(line.substr(rp + 2));
+  std::string field;
+  long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && rest >> field; ++i) {
+    if (i == 14) utime = std::strtol(field.c_str(), nullptr, 10);
+    if (i == 15) stime = std::strtol(field.c_str(), nullptr, 10);
+  }
+  static const double tick_s = 1.0 / static_cast<double>(sysconf(_SC_CLK_TCK));
+  c.cpu_s = static_cast<double>(utime + stime) * tick_s;
+  // /proc/<pid>/status counts the main thread's switches only: sum the threads'.
+  DIR* d = opendir((dir + "/task").c_str());
+  if (!d) return c;
+  while (dirent* e = readdir(d)) {
+    if (e->d_name[0] == '.') continue;
+    const std::string st = dir + "/task/" + e->d_name + "/status";
+    const long v = kb_line(st, "voluntary_ctxt_switches"), iv = kb_line(st, "nonvoluntary_ctxt_switches");
+    if (v < 0 || iv < 0) continue;  // the thread just ended
+    c.voluntary += v;
+    c.involuntary += iv;
+    c.ok = true;
+  }
+  closedir(d);
+  return c;
+}
+
+NetCounters net_counters() {
+  NetCounters n;
+  {
+    std::ifstream f("/proc/net/snmp");
+    std::string head, vals;
+    while (std::getline(f, head)) {
+      if (head.rfind("Udp:", 0) != 0 || !std::getline(f, vals)) continue;
+      std::istringstream hs(head), vs(vals);
+      std::string h, v;
+      while (hs >> h && vs >> v)
+        if (h == "OutDatagrams") n.udp_out = std::strtol(v.c_str(), nullptr, 10);
+      break;
+    }
+  }
+  std::ifstream f("/proc/net/dev");
+  std::string line;
+  while (std::getline(f, line)) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string name = line.substr(0, colon);
+    name.erase(0, name.find_first_not_of(' '));
+    if (name != "lo") continue;
+    // rx: bytes packets errs drop fifo frame compressed multicast; tx: bytes packets ...
+    std::istringstream vs(line.substr(colon + 1));
+    long v[10] = {};
+    for (long& x : v) vs >> x;
+    n.lo_tx_bytes = v[8];
+    n.lo_tx_packets = v[9];
+  }
+  return n;
+}
+
 std::string slurp(const std::string& path) {
   std::ifstream f(path);
   std::stringstream ss;

@@ -50,6 +50,25 @@ long vm_rss_kb(pid_t pid);
 long status_kb(pid_t pid, const std::string& key);
 // Pss of /proc/<pid>/smaps_rollup [kB] (shared pages divided among their users), -1 when gone.
 long pss_kb(pid_t pid);
+// What the kernel has counted for one process so far: CPU time (user +
+// system) and context switches (voluntary: a thread blocked, i.e. one per
+// wake-up; involuntary: preempted), both summed over its threads. ok = false when it is gone.
+struct ProcCounters {
+  bool ok = false;
+  double cpu_s = 0;
+  long voluntary = 0;
+  long involuntary = 0;
+};
+ProcCounters proc_counters(pid_t pid);
+// This network namespace's UDP datagrams sent (/proc/net/snmp OutDatagrams)
+// and bytes / packets sent on lo (/proc/net/dev): per run only when the run
+// has the namespace to itself (unshare -rn). -1 when unreadable.
+struct NetCounters {
+  long udp_out = -1;
+  long lo_tx_bytes = -1;
+  long lo_tx_packets = -1;
+};
+NetCounters net_counters();
 // Whole file as a string ("" when missing).
 std::string slurp(const std::string& path);
 bool file_exists(const std::string& path);

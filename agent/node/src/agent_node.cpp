@@ -61,7 +61,7 @@ AgentNode::AgentNode(AgentOptions o, const std::atomic<bool>& stop) : o_(std::mo
                                   : state_topic.reader(*p_);
 }
 
-void AgentNode::publish_status(std::uint8_t phase, const std::string& note) {
+msg::AgentStatus AgentNode::status_msg(std::uint8_t phase, const std::string& note) const {
   msg::AgentStatus st;
   st.id = o_.id;
   st.phase = phase;
@@ -70,17 +70,23 @@ void AgentNode::publish_status(std::uint8_t phase, const std::string& note) {
   st.plan_id = pilot_ ? pilot_->plan_id() : 0;
   st.plan_switch_t_s = switch_t_s_;
   st.plan_switch_ns = switch_ns_;
-  status_w_.write(st);
-  last_assert_ns_ = dds::monotonic_ns();  // a write asserts a manual-liveliness writer too
+  return st;
 }
+
+void AgentNode::write_status(const msg::AgentStatus& st) {
+  status_w_.write(st);
+  last_assert_ns_.store(dds::monotonic_ns());  // a write asserts a manual-liveliness writer too
+}
+
+void AgentNode::publish_status(std::uint8_t phase, const std::string& note) { write_status(status_msg(phase, note)); }
 
 // The sim tells a dead agent from a live one by the Status writer's liveliness
 // (MANUAL_BY_TOPIC, 400 ms lease; see dds.hpp): every wait of this thread
 // lasts at most kPollPeriod and is followed by this.
 void AgentNode::keep_alive() {
   const std::int64_t now = dds::monotonic_ns();
-  if (now - last_assert_ns_ < std::chrono::nanoseconds(dds::kStatusAssertPeriod).count()) return;
-  last_assert_ns_ = now;
+  if (now - last_assert_ns_.load() < std::chrono::nanoseconds(dds::kStatusAssertPeriod).count()) return;
+  last_assert_ns_.store(now);
   status_w_.assert_liveliness();
 }
 
@@ -117,6 +123,8 @@ int AgentNode::wait_plan() {
   return node::kExitMiddleware;
 }
 
+// Takes without mu_ (a vendor may hold the reader's lock while it runs the
+// callback, which then waits for mu_), handles under mu_.
 void AgentNode::drain_states() {
   // Keep-last-1 reader: normally one sample; if several queued, the newest wins.
   std::optional<msg::VehicleState> newest;
@@ -124,7 +132,11 @@ void AgentNode::drain_states() {
     if (s->id != o_.id) continue;
     if (!newest || s->step >= newest->step) newest = *s;
   }
-  if (newest) handle(*newest);
+  if (!newest) return;
+  std::lock_guard<std::mutex> l(mu_);
+  if (closed_) return;  // run() has left the loop: the main thread owns the node again
+  handle(*newest);
+  if (done_) done_cv_.notify_one();
 }
 
 void AgentNode::drain_plans() {
@@ -232,21 +244,40 @@ int AgentNode::wait_matched() {
   }
 }
 
+void AgentNode::close_flight() {
+  {
+    std::lock_guard<std::mutex> l(mu_);
+    closed_ = true;
+  }
+  state_r_.on_data(nullptr);
+}
+
 int AgentNode::run() {
   publish_status(msg::AgentStatus::kWaitingPlan, "waiting for plan");
   if (const int rc = wait_plan(); rc >= 0) return rc;
-  if (const int rc = wait_matched(); rc >= 0) return rc;
+  // From here each state is answered on the state reader's callback, on the
+  // middleware's receive thread, in the wake-up that delivered it (a hand-off
+  // to this thread would cost a second wake-up per step; bench/FINDINGS.md
+  // "Fewer wake-ups per step"); handle() is short (the controller and one
+  // write, a few microseconds). States that came before are drained by
+  // wait_matched(). This thread keeps the liveliness, the status and the
+  // timeouts; it never calls DDS while it holds mu_.
+  state_r_.on_data([this] { drain_states(); });
+  if (const int rc = wait_matched(); rc >= 0) {
+    close_flight();
+    return rc;
+  }
   publish_status(msg::AgentStatus::kFlying, "ready");
   const std::int64_t ready_ns = dds::monotonic_ns();
 
-  // The closed loop: this thread sleeps in the reader's wait and answers each
-  // state as it wakes (one wake-up per step, no hand-off to another thread).
   int rc = node::kExitOk;
   std::int64_t last_status_ns = ready_ns;
+  std::unique_lock<std::mutex> l(mu_);
   for (;;) {
-    drain_states();
     if (done_) break;
+    l.unlock();
     keep_alive();
+    l.lock();
     if (stop_.load()) {
       rc = node::kExitInterrupted;
       break;
@@ -266,10 +297,15 @@ int AgentNode::run() {
     }
     if (now - last_status_ns > 500'000'000) {  // progress for monitors (step = last handled)
       last_status_ns = now;
-      publish_status(msg::AgentStatus::kFlying, hung_ ? "hung (fault injection)" : "flying");
+      const msg::AgentStatus st = status_msg(msg::AgentStatus::kFlying, hung_ ? "hung (fault injection)" : "flying");
+      l.unlock();
+      write_status(st);
+      l.lock();
     }
-    state_r_.wait_for_data(kPollPeriod);
+    done_cv_.wait_for(l, kPollPeriod, [this] { return done_ || stop_.load(); });
   }
+  l.unlock();
+  close_flight();
   if (rc == node::kExitOk) {
     publish_status(msg::AgentStatus::kDone, "done");
     cmd_w_.wait_for_acks(1s);  // the last command must reach the sim before we leave

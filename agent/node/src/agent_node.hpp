@@ -5,8 +5,10 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -42,10 +44,14 @@ struct AgentOptions {
   Fault fault;
 };
 
-// Single-threaded: the main thread waits on the state reader, runs the
-// controller and writes the command; no middleware callback runs kairos code
-// (dds.hpp: callbacks must be short), so nothing here is shared between threads.
-// Plan revisions are taken on this thread too, before each step's command: a
+// Two threads, one lock (mu_): once the plan is in, each state is answered
+// on the state reader's callback (the middleware's receive thread: the
+// controller and one write, short as dds.hpp asks), while the main thread
+// keeps the liveliness, the status and the timeouts. The state of the flight
+// (pilot, last step, flags) is guarded by mu_; the main thread never calls
+// DDS while holding it (a vendor may hold the reader's lock while it runs the
+// callback, which then waits for mu_).
+// Plan revisions are taken with each state, before the step's command: a
 // Plan sample for this vehicle with a plan_id above the one flown is held and
 // adopted (agent::Pilot::replan) at the first step whose t is at or after its
 // first phase's t_start_s (the planner's "from now"; a plan that arrives later
@@ -60,9 +66,12 @@ class AgentNode {
   int run();
 
  private:
-  void publish_status(std::uint8_t phase, const std::string& note);
+  dds::msg::AgentStatus status_msg(std::uint8_t phase, const std::string& note) const;
+  void write_status(const dds::msg::AgentStatus& st);
+  void publish_status(std::uint8_t phase, const std::string& note);  // status_msg + write_status
   void keep_alive();  // asserts the Status writer's liveliness every dds::kStatusAssertPeriod
-  void drain_states();                           // takes every state sample, handles the newest
+  void drain_states();                           // takes every state sample, handles the newest (under mu_)
+  void close_flight();                           // no more answers from the callback (closed_, callback removed)
   void drain_plans();                            // takes every plan sample, keeps the newest revision for us
   void adopt_due_plan(double t, const core::VehicleState& measured);  // replan() once the revision is due
   void handle(const dds::msg::VehicleState& s);  // one state -> one command
@@ -71,10 +80,13 @@ class AgentNode {
 
   AgentOptions o_;
   const std::atomic<bool>& stop_;
+  std::mutex mu_;                    // declared before the readers: outlives their callbacks
+  std::condition_variable done_cv_;  // on_state() -> run(): the last step is answered
+  bool closed_ = false;              // run() left the loop: on_state() does nothing
   std::uint64_t steps_ = 0;
   std::unique_ptr<dds::Participant> p_;
   dds::Writer<dds::msg::AgentStatus> status_w_;
-  std::int64_t last_assert_ns_ = 0;
+  std::atomic<std::int64_t> last_assert_ns_{0};  // either thread writes the status
   dds::Reader<dds::msg::Plan> plan_r_;
   dds::Reader<dds::msg::VehicleState> state_r_;
   dds::Writer<dds::msg::Command> cmd_w_;
