@@ -520,7 +520,7 @@ int cmd_latency(const LatencyOptions& o_in) {
   j["by_security"] = by_security;
   j["per_round"] = rounds;
   j["ddsperf"] = dp;
-  j["method"] = "kairos: kairos-sim + kairos-planner + kairos-agent (main-thread dispatch), lockstep, 1 vehicle; "
+  j["method"] = "kairos: kairos-sim + kairos-planner + kairos-agent (answering on the state reader callback), lockstep, 1 vehicle; "
                 "rtt = sim's listener receive time of Command k - VehicleState k stamp_ns (CLOCK_MONOTONIC at write). "
                 "raw: kairos-bench-raw-" + o.dds + " ping/pong, same types/QoS/layout, always without DDS Security "
                 "(by_security ratios compare the kairos side at each level with the plain raw side). "
@@ -541,53 +541,6 @@ int cmd_latency(const LatencyOptions& o_in) {
 }
 
 // ================================================================ scale ====
-
-// The bare prototype (kairos-bench-raw-<vendor> ping --vehicles N and N pong
-// processes): lockstep when period_us == 0 (its real-time factor at dt = 1 ms
-// and match time), else real time with one step per period_us (late fraction).
-json raw_baseline(const std::string& dds, const std::string& bin, int n, long steps, long period_us, double timeout_s,
-                  const std::string& dir) {
-  kb::make_dirs(dir);
-  const std::string exe = bin + "/kairos-bench-raw-" + dds;
-  if (!executable(exe)) return json{{"error", exe + " not built"}};
-  const std::string d = std::to_string(fresh_domain());
-  const std::string ns = std::to_string(steps), t = std::to_string(timeout_s);
-  std::vector<kb::Child> pongs;
-  for (int i = 0; i < n; ++i)
-    pongs.emplace_back(std::vector<std::string>{exe, "--role", "pong", "--id", std::to_string(i), "--domain", d, "--samples",
-                                                ns, "--warmup", "0", "--timeout-s", t},
-                       i < 4 ? dir + "/pong" + std::to_string(i) + ".log" : std::string());
-  kb::Child ping({exe, "--role", "ping", "--vehicles", std::to_string(n), "--domain", d, "--samples", ns, "--warmup", "0",
-                  "--timeout-s", t, "--period-us", std::to_string(period_us), "--out", dir + "/raw.csv"},
-                 dir + "/ping.log");
-  int rc = -1;
-  const double t_end = kb::mono_s() + timeout_s + 5;
-  while (kb::mono_s() < t_end && !g_stop.load()) {
-    rc = ping.wait_for(100ms);
-    if (rc >= 0) break;
-  }
-  if (rc < 0) ping.stop();
-  for (auto& p : pongs) p.wait_for(100ms);
-  pongs.clear();  // stops the rest
-  std::ifstream f(dir + "/raw.csv.json");
-  json j = json::parse(f, nullptr, false);
-  unlink((dir + "/raw.csv").c_str());  // per-sample rows of the scale baseline are not kept (size)
-  if (rc != 0 || j.is_discarded()) return json{{"error", "raw ping exited " + std::to_string(rc)}, {"log", tail_of(dir + "/ping.log")}};
-  return j;
-}
-
-struct ScaleOptions {
-  std::string dds = "cyclone";
-  std::string agents = "1,2,4,8,16,32,64";
-  std::string mode = "lockstep";
-  std::string out;
-  std::string scenario;
-  double point_timeout_s = 900.0;
-  double rate = 1.0;
-  bool raw = false;
-  std::string security = "off";  // levels (parse_security), each N runs at every one
-  bool record = false;  ///< also each plain N with --record: real-time factor with/without, file size
-};
 
 // Cumulative kernel counters of one run's processes at one instant (sums over
 // the live sims, resp. agents) and of the network namespace.
@@ -662,6 +615,58 @@ json flight_costs(const std::vector<FlightSample>& series, int n, double wall_s,
   }
   return j;
 }
+
+// The bare prototype (kairos-bench-raw-<vendor> ping --vehicles N and N pong
+// processes): lockstep when period_us == 0 (its real-time factor at dt = 1 ms
+// and match time), else real time with one step per period_us (late fraction).
+json raw_baseline(const std::string& dds, const std::string& bin, int n, long steps, long period_us, double timeout_s,
+                  const std::string& dir) {
+  kb::make_dirs(dir);
+  const std::string exe = bin + "/kairos-bench-raw-" + dds;
+  if (!executable(exe)) return json{{"error", exe + " not built"}};
+  const std::string d = std::to_string(fresh_domain());
+  const std::string ns = std::to_string(steps), t = std::to_string(timeout_s);
+  std::vector<kb::Child> pongs;
+  for (int i = 0; i < n; ++i)
+    pongs.emplace_back(std::vector<std::string>{exe, "--role", "pong", "--id", std::to_string(i), "--domain", d, "--samples",
+                                                ns, "--warmup", "0", "--timeout-s", t},
+                       i < 4 ? dir + "/pong" + std::to_string(i) + ".log" : std::string());
+  kb::Child ping({exe, "--role", "ping", "--vehicles", std::to_string(n), "--domain", d, "--samples", ns, "--warmup", "0",
+                  "--timeout-s", t, "--period-us", std::to_string(period_us), "--out", dir + "/raw.csv"},
+                 dir + "/ping.log");
+  int rc = -1;
+  const double t_end = kb::mono_s() + timeout_s + 5;
+  std::vector<pid_t> pong_pids;
+  for (auto& p : pongs) pong_pids.push_back(p.pid());
+  std::vector<FlightSample> series;  // the ping as "sim", the pongs as "agents"
+  while (kb::mono_s() < t_end && !g_stop.load()) {
+    series.push_back(flight_sample({ping.pid()}, pong_pids));
+    rc = ping.wait_for(100ms);
+    if (rc >= 0) break;
+  }
+  if (rc < 0) ping.stop();
+  for (auto& p : pongs) p.wait_for(100ms);
+  pongs.clear();  // stops the rest
+  std::ifstream f(dir + "/raw.csv.json");
+  json j = json::parse(f, nullptr, false);
+  unlink((dir + "/raw.csv").c_str());  // per-sample rows of the scale baseline are not kept (size)
+  if (rc != 0 || j.is_discarded()) return json{{"error", "raw ping exited " + std::to_string(rc)}, {"log", tail_of(dir + "/ping.log")}};
+  j["flight"] = flight_costs(series, n, j.value("wall_s", 0.0), static_cast<double>(steps));  // sim = ping, agent = pong
+  return j;
+}
+
+struct ScaleOptions {
+  std::string dds = "cyclone";
+  std::string agents = "1,2,4,8,16,32,64";
+  std::string mode = "lockstep";
+  std::string out;
+  std::string scenario;
+  double point_timeout_s = 900.0;
+  double rate = 1.0;
+  bool raw = false;
+  std::string security = "off";  // levels (parse_security), each N runs at every one
+  bool record = false;  ///< also each plain N with --record: real-time factor with/without, file size
+};
 
 // One `kairos run` of N agents; secure with the identities of secure_dir unless it is "".
 json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out,

@@ -81,8 +81,8 @@ class AgentNode {
   AgentOptions o_;
   const std::atomic<bool>& stop_;
   std::mutex mu_;                    // declared before the readers: outlives their callbacks
-  std::condition_variable done_cv_;  // on_state() -> run(): the last step is answered
-  bool closed_ = false;              // run() left the loop: on_state() does nothing
+  std::condition_variable done_cv_;  // the callback -> run(): the last step is answered
+  bool closed_ = false;              // run() left the loop: the callback answers nothing more
   std::uint64_t steps_ = 0;
   std::unique_ptr<dds::Participant> p_;
   dds::Writer<dds::msg::AgentStatus> status_w_;
