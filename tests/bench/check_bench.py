@@ -125,6 +125,19 @@ def main():
             if p["mode"] == "realtime" and not is_num(p["late_fraction"]):
                 fail("late_fraction %r" % p["late_fraction"])
             check_secure_point(p, out)
+            # The flight's costs (docs/scaling.md): both kinds used CPU, and
+            # every vehicle-step sends a state and a command (2 datagrams; the
+            # namespace's count can only add other traffic), less what the
+            # window's 200 ms sampling can cut off a run of a few seconds.
+            fl = p.get("flight")
+            if not isinstance(fl, dict):
+                fail("N=%r: no flight costs (%r)" % (p.get("agents"), fl))
+            for k in ("sim_cpu_us_per_vehicle_step", "agent_cpu_us_per_vehicle_step"):
+                if not is_num(fl.get(k)) or fl[k] <= 0:
+                    fail("N=%r: flight %s %r" % (p.get("agents"), k, fl.get(k)))
+            dg = fl.get("udp_datagrams_per_step")
+            if not is_num(dg) or dg < 1.5 * p["agents"]:
+                fail("N=%r: flight udp_datagrams_per_step %r < 1.5 per vehicle" % (p.get("agents"), dg))
             if "--raw" in extra:  # the bare prototype ran in the same mode
                 k = "raw_late_fraction" if p["mode"] == "realtime" else "raw_realtime_factor"
                 if not is_num(p.get(k)) or p[k] < 0:
