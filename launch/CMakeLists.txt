@@ -7,7 +7,7 @@ target_link_libraries(kairos_launch_cli PUBLIC kairos_scenario kairos_sweep kair
 kairos_warnings(kairos_launch_cli)
 
 add_executable(kairos src/main.cpp src/inprocess.cpp src/replan_inprocess.cpp src/distributed.cpp src/shards.cpp
-  src/supervisor.cpp src/record_child.cpp src/sweep_cmd.cpp src/replay_player.cpp)
+  src/supervisor.cpp src/record_child.cpp src/discovery_plan.cpp src/sweep_cmd.cpp src/replay_player.cpp)
 target_link_libraries(kairos PRIVATE kairos_launch_cli kairos_sweep kairos_scenario kairos_pilot kairos_world kairos_record kairos_dds kairos_node_common kairos_mcap kairos_wire
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 kairos_warnings(kairos)

@@ -587,11 +587,12 @@ struct ScaleOptions {
   bool raw = false;
   std::string security = "off";  // levels (parse_security), each N runs at every one
   bool record = false;  ///< also each plain N with --record: real-time factor with/without, file size
+  std::string discovery;  ///< comma-separated kairos run --discovery modes, each N at every one ("" = the default)
 };
 
 // One `kairos run` of N agents; secure with the identities of secure_dir unless it is "".
 json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out,
-                 const std::string& secure_dir, bool record = false) {
+                 const std::string& secure_dir, bool record = false, const std::string& discovery = "") {
   timed_out = false;
   kb::make_dirs(dir);
   std::vector<std::string> argv{bin + "/kairos", "run", o.scenario, "--agents", std::to_string(n), "--dds", o.dds,
@@ -600,6 +601,7 @@ json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std
   if (o.mode == "realtime") argv.insert(argv.end(), {"--rate", std::to_string(o.rate)});
   if (!secure_dir.empty()) argv.insert(argv.end(), {"--secure", secure_dir});
   if (record) argv.push_back("--record");
+  if (!discovery.empty()) argv.insert(argv.end(), {"--discovery", discovery});
   const double t0 = kb::mono_s();
   kb::Child run(argv, dir + ".kairos.log");
   std::map<pid_t, long> peak_kb;        // per agent pid: max VmRSS
@@ -641,7 +643,8 @@ json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std
   }
   if (g_stop.load()) run.stop();
   const double wall = kb::mono_s() - t0;
-  json p{{"agents", n}, {"mode", o.mode}, {"dds", o.dds}, {"exit_code", rc}, {"launcher_wall_s", wall}};
+  json p{{"agents", n}, {"mode", o.mode}, {"dds", o.dds}, {"exit_code", rc}, {"launcher_wall_s", wall},
+         {"discovery", discovery.empty() ? "default" : discovery}};
   p["command"] = argv;
   double avg_peak = 0, max_peak = 0, avg_mean = 0;
   for (const auto& [pid, pk] : peak_kb) {
@@ -753,6 +756,14 @@ int cmd_scale(const ScaleOptions& o_in) {
   }
   o.scenario = absolute(o.scenario);
   const std::vector<std::string> levels = parse_security(o.security);
+  std::vector<std::string> discs;  // --discovery modes, interleaved per N
+  {
+    std::stringstream ss(o.discovery);
+    std::string item;
+    while (std::getline(ss, item, ','))
+      if (!item.empty()) discs.push_back(item);
+    if (discs.empty()) discs.push_back("");
+  }
   const std::map<std::string, std::string> pki =
       make_pkis(levels, o.out, static_cast<std::size_t>(*std::max_element(ns.begin(), ns.end())));
   json all = json::array();
@@ -765,12 +776,16 @@ int cmd_scale(const ScaleOptions& o_in) {
   for (int n : ns) {
     if (g_stop.load() || stop_here) break;
     double rtf_off = NAN;  // this N's plain real-time factor, when "off" is among the levels
-    for (std::size_t li = 0; li < levels.size() && !g_stop.load() && !stop_here; ++li) {
+    for (std::size_t ci = 0; ci < levels.size() * discs.size() && !g_stop.load() && !stop_here; ++ci) {
+      const std::size_t li = ci / discs.size();
       const std::string& level = levels[li];
-      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d, security %s ...\n", o.dds.c_str(), o.mode.c_str(), n, level.c_str());
+      const std::string& disc = discs[ci % discs.size()];
+      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d, security %s%s%s ...\n", o.dds.c_str(), o.mode.c_str(), n,
+                   level.c_str(), disc.empty() ? "" : ", discovery ", disc.c_str());
       bool timed_out = false;
-      const std::string point_dir = o.out + "/" + std::to_string(n) + (level == "off" ? "" : "-" + level);
-      json p = scale_point(o, bin, n, point_dir, timed_out, pki.at(level));
+      const std::string point_dir =
+          o.out + "/" + std::to_string(n) + (level == "off" ? "" : "-" + level) + (disc.empty() ? "" : "-" + disc + std::to_string(ci % discs.size()));
+      json p = scale_point(o, bin, n, point_dir, timed_out, pki.at(level), false, disc);
       p["security"] = level;
       p["protection_kind"] = protection_kind(pki.at(level));
       auto num = [&](const char* k) { return p[k].is_number() ? p[k].get<double>() : NAN; };
@@ -780,7 +795,7 @@ int cmd_scale(const ScaleOptions& o_in) {
                    n, num("realtime_factor"), num("late_fraction"), num("p99_age_steps"), num("rss_mb_per_agent"),
                    num("rss_mb_per_agent_max"), num("rss_anon_mb_per_agent"), num("pss_mb_per_agent"), num("discovery_s"), p["success"].get<bool>() ? "yes" : "NO",
                    timed_out ? " (TIMED OUT)" : "");
-    if (o.record && level == "off" && !timed_out && !g_stop.load()) {
+    if (o.record && level == "off" && ci % discs.size() == 0 && !timed_out && !g_stop.load()) {
       // Interleaved with the point above: the same N with --record (kairos-record beside the run;
       // kairos run refuses --record with --secure, so plain points only).
       bool rec_timed_out = false;
@@ -798,7 +813,7 @@ int cmd_scale(const ScaleOptions& o_in) {
                    rtf, rtf / num("realtime_factor"), mb, mb / vs, rec_timed_out ? " (TIMED OUT)" : "");
       if (!r["success"].get<bool>()) rc = 1;
     }
-      if (o.raw && li == 0 && !timed_out && !g_stop.load()) {
+      if (o.raw && ci == 0 && !timed_out && !g_stop.load()) {
         // Interleaved with the kairos point: the bare prototype (always plain) at the same N and mode.
         const long steps = p.contains("sim_s") && p["sim_s"].is_number()
                                ? std::lround(p["sim_s"].get<double>() * 1000.0)
@@ -872,6 +887,9 @@ int main(int argc, char** argv) {
   sc->add_option("--out", so.out, "output directory (default bench-out/scale-<dds>-<mode>)");
   sc->add_option("--scenario", so.scenario, "scenario (default scenarios/catch.yaml)");
   sc->add_flag("--record", so.record, "after each N also run it with --record: real-time factor with and without, MB per vehicle-second");
+  sc->add_option("--discovery", so.discovery,
+                 "comma-separated kairos run --discovery modes (auto, multicast, peers), each N run at every one, interleaved "
+                 "(default: kairos run's default)");
   sc->add_flag("--raw", so.raw, "after each N also run the bare prototype in the same mode (vendor API, N pong processes)");
   sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 900: Fast DDS needs ~330 s for N = 64 on 2 cores)")
       ->check(CLI::PositiveNumber);

@@ -56,6 +56,10 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
       ->check(CLI::Range(1, 100000));
   run->add_option("--fault", c.faults, "test hook: ID:SPEC passes --fault SPEC to agent ID (e.g. 1:hang-at-step:2000)");
   run->add_option("--timeout-s", dist.timeout_s, "bound on the whole run [s] (default: derived from the scenario)");
+  run->add_option("--discovery", dist.discovery,
+                  "how the processes find each other: peers (fixed participant indices, unicast to the sim/planner/recorder "
+                  "only), multicast, or auto (default: peers on one host or with --peers; docs/distributed.md)");
+  run->add_option("--peers", dist.peers, "--discovery peers across hosts: every host's IPv4 address, comma separated, the same on every host");
   run->add_option("--secure", dist.secure_dir, "DDS Security: directory made by `kairos security init` (docs/security.md)");
   run->add_flag("--no-plot", no_plot, "do not render plot.png");
   run->add_flag("--record", opt.record, "write run.mcap (MCAP, opens in Foxglove) in the run directory: in process directly, else by kairos-record");

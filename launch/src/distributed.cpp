@@ -9,9 +9,11 @@
 #include <random>
 #include <thread>
 
+#include "kairos/dds/discovery.hpp"
 #include "kairos/node/common.hpp"
 #include "kairos/security/security.hpp"
 #include "kairos/node/exit_codes.hpp"
+#include "discovery_plan.hpp"
 #include "record_child.hpp"
 #include "shards.hpp"
 #include "supervisor.hpp"
@@ -83,6 +85,17 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
   }
   const int domain =
       d.domain >= 0 ? d.domain : fresh_domain(d.secure_dir.empty() ? dds::kMaxDomainId : security::kMaxSecureDomainId);
+  std::string disc_error;
+  const DiscoveryPlan disc = plan_discovery({d.discovery, d.peers, d.sims, rs.agents, domain, d.only_set, !d.secure_dir.empty()},
+                                            &disc_error);
+  if (!disc_error.empty()) {
+    std::fprintf(stderr, "kairos: %s\n", disc_error.c_str());
+    return node::kExitUsage;
+  }
+  if (!disc.peers) {  // multicast: no child inherits a static setting from this shell
+    ::unsetenv(dds::kDiscoveryIndexEnv);
+    ::unsetenv(dds::kDiscoveryPeersEnv);
+  }
   const std::string bin = node::self_dir();
   const std::string logs = o.out_dir + "/logs";
   if (!node::make_dirs(logs)) {
@@ -105,7 +118,11 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
   std::vector<std::size_t> sims;  // the kairos-sim children (M > 1: shard S of M, run directory shard_dir(S))
   std::vector<std::size_t> agents;
   try {
-    if (o.record) recorder = start_recorder(sup, {bin, d.dds, domain, o.out_dir, rs.agents, budget}, logs);
+    if (o.record) {
+      const RecordChild rc{bin, d.dds, domain, o.out_dir, rs.agents, budget,
+                           discovery_env(disc, recorder_participant_index(disc), true)};
+      recorder = start_recorder(sup, rc, logs);
+    }
     for (std::size_t sh = 0; sh < d.sims; ++sh) {
       if (d.only_set && !d.only_sim && !d.only_sims.count(sh)) continue;
       const bool sharded = d.sims > 1;
@@ -118,14 +135,14 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       if (o.log_hz > 0) a.insert(a.end(), {"--log-hz", std::to_string(o.log_hz)});
       if (d.playout_steps > 0) a.insert(a.end(), {"--playout-steps", std::to_string(d.playout_steps)});
       const std::string name = sharded ? "sim-" + std::to_string(sh) : "sim";
-      sims.push_back(sup.spawn(name, a, logs + "/" + name + ".log"));
+      sims.push_back(sup.spawn(name, a, logs + "/" + name + ".log", discovery_env(disc, sim_participant_index(disc, sh), true)));
     }
     if (!d.only_set || d.only_planner) {
       std::vector<std::string> a{bin + "/kairos-planner"};
       const auto c = common(vendor(d.dds_planner));
       a.insert(a.end(), c.begin(), c.end());
       a.insert(a.end(), {"--agents", std::to_string(rs.agents), "--out", o.out_dir});
-      planner = sup.spawn("planner", a, logs + "/planner.log");
+      planner = sup.spawn("planner", a, logs + "/planner.log", discovery_env(disc, planner_participant_index(disc), true));
     }
     for (std::size_t i = 0; i < rs.agents; ++i) {
       if (d.only_set && !d.only_agents.count(i)) continue;
@@ -135,15 +152,16 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       if (d.playout_steps > 0) a.insert(a.end(), {"--playout-steps", std::to_string(d.playout_steps)});
       if (d.faults.count(i)) a.insert(a.end(), {"--fault", d.faults.at(i)});
       if (!d.controller.empty()) a.insert(a.end(), {"--controller", d.controller});
-      agents.push_back(sup.spawn("agent-" + std::to_string(i), a, logs + "/agent-" + std::to_string(i) + ".log"));
+      agents.push_back(sup.spawn("agent-" + std::to_string(i), a, logs + "/agent-" + std::to_string(i) + ".log",
+                                 discovery_env(disc, agent_participant_index(disc, i), false)));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos: %s\n", e.what());
     return node::kExitMiddleware;
   }
-  if (o.progress || d.only_set)
-    std::fprintf(stderr, "kairos: domain %d, %zu process(es) started; logs in %s\n", domain, sup.children().size(),
-                 logs.c_str());
+  if (o.progress || d.only_set || d.discovery != "auto")
+    std::fprintf(stderr, "kairos: domain %d, %zu process(es) started, %s discovery (%s); logs in %s\n", domain,
+                 sup.children().size(), disc.peers ? "peers" : "multicast", disc.why.c_str(), logs.c_str());
 
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(budget);
   int code = node::kExitOk;

@@ -28,6 +28,8 @@ struct DistributedOptions {
   double timeout_s = 0.0;        ///< 0: derived from the scenario
   std::string controller;        ///< passed to every kairos-agent as --controller ("" = the scenario's)
   std::string secure_dir;        ///< --secure DIR (absolute): DDS Security for every process
+  std::string discovery = "auto";  ///< --discovery auto|multicast|peers (discovery_plan.hpp)
+  std::string peers;             ///< --peers A,B: the run's hosts for peers discovery ("" = this host)
 };
 
 /// Parses "--only sim,planner,agents=0-3,agents=5" into the options; returns

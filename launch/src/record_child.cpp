@@ -29,7 +29,7 @@ std::size_t start_recorder(Supervisor& sup, const RecordChild& r, const std::str
                              "--out", r.out_dir + "/run.mcap", "--vehicles", std::to_string(r.vehicles),
                              "--ready-file", ready, "--start-timeout-s", timeout, "--idle-timeout-s", timeout};
   if (!r.dds.empty()) a.insert(a.end(), {"--dds", r.dds});
-  const std::size_t i = sup.spawn("record", a, logs_dir + "/record.log");
+  const std::size_t i = sup.spawn("record", a, logs_dir + "/record.log", r.env);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (::access(ready.c_str(), F_OK) != 0) {
     sup.poll();

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "supervisor.hpp"
 
@@ -19,6 +20,7 @@ struct RecordChild {
   std::string out_dir;     ///< run.mcap goes here
   std::size_t vehicles = 0;
   double budget_s = 0;     ///< the run's bound: the recorder's start and idle timeouts
+  std::vector<std::string> env;  ///< extra environment entries (discovery_plan.hpp)
 };
 
 /// Spawns kairos-record and waits (at most 20 s) until it reports its readers

@@ -84,6 +84,11 @@ if(TARGET kairos AND TARGET kairos-sim AND TARGET kairos-planner AND TARGET kair
     # once, 0.05x real time), which the test cannot prevent.
     set_tests_properties(distributed.lockstep_impaired.${v} PROPERTIES LABELS "distributed;retry")
   endforeach()
+  # Static discovery across the namespaces (kairos run --discovery peers --peers ...).
+  foreach(v ${_specs})
+    kairos_reserve_domains(_domain 1)
+    kairos_dist_test(catch_peers.${v} 240 catch-peers ${v} ${_domain})
+  endforeach()
   list(GET _specs 0 _first)
   kairos_reserve_domains(_domain 2)
   kairos_dist_test(lockstep_plain.${_first} 240 lockstep-plain ${_first} ${_domain})

@@ -9,6 +9,7 @@
 #   probe WRITER READER direct|impaired
 #                               kairos-dds-probe writer in one namespace, reader in another
 #   catch VENDORS               catch.yaml over 4 namespaces (sim | planner | agent 0 | agent 1)
+#   catch-peers VENDORS         the same with --discovery peers --peers <the 4 addresses> (no multicast)
 #   lockstep-impaired VENDORS   catch-short.yaml, the sim's link at 5 ms one-way / 1 % loss:
 #                               byte-identical trajectory to the in-process run
 #   n8 VENDORS                  8 agents spread over 4 namespaces
@@ -314,6 +315,29 @@ case_catch() {
   echo "PASS"
 }
 
+# The catch over the same 4 namespaces with static discovery (kairos run
+# --discovery peers): every launcher gets every host's address, nothing is
+# multicast; the trajectory is the in-process run's, byte for byte.
+case_catch_peers() {
+  local spec=$1 domain=${2:-22}
+  need_bin kairos kairos-sim kairos-planner kairos-agent
+  vendors "$spec" 2
+  local scenario="$KN_SRC/scenarios/catch.yaml"
+  inprocess_run "$scenario" "$KN_WORK/inprocess"
+  four_hosts
+  local fail=0
+  dist_run run "$scenario" "$domain" sim:sim planner:planner a0:agents=0 a1:agents=1 \
+    -- --discovery peers --peers 10.231.7.1,10.231.7.2,10.231.7.3,10.231.7.4 || fail=1
+  echo "catch over 4 namespaces, peers discovery, $spec (sim $V_SIM, planner $V_PLANNER, agents ${V_AGENT[*]}): wall $RUN_WALL s"
+  grep -h "peers discovery" "$KN_LOGDIR"/run-*.log | head -1 | sed 's/^/  /'
+  [ "$(grep -l "peers discovery (--discovery peers)" "$KN_LOGDIR"/run-*.log | wc -l)" = 4 ] ||
+    { kn_log "not every launcher chose peers discovery"; fail=1; }
+  check_arrival "$RUN_DIR" 0.005 2 || fail=1
+  check_identical || fail=1
+  [ $fail = 0 ] || exit 1
+  echo "PASS"
+}
+
 # ---------------------------------------------------------------------------
 # catch-short.yaml twice over 4 namespaces: plain, then with the sim's link
 # through kairos-netem at 5 ms one-way delay and 1 % loss in each direction
@@ -596,7 +620,7 @@ case $CASE in
   setup)
     [ "$(id -u)" = 0 ] || kn_skip "needs root (network namespaces)"
     case_setup ;;
-  ping | probe | catch | lockstep-impaired | lockstep-plain | n8 | subnets | subnets-run | netpoint | record)
+  ping | probe | catch | catch-peers | lockstep-impaired | lockstep-plain | n8 | subnets | subnets-run | netpoint | record)
     kn_require
     kn_install_traps
     kn_stale_cleanup

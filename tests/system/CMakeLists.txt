@@ -88,3 +88,21 @@ endif()
 add_dependencies(test_system_shard kairos kairos-sim kairos-agent kairos-planner)
 kairos_warnings(test_system_shard)
 gtest_discover_tests(test_system_shard PROPERTIES LABELS system TIMEOUT ${_timeout_600})
+
+# Static discovery (kairos run --discovery peers): probes over fixed indices, the lockstep catch
+# per vendor and mixed against the in-process run, bad settings, unanswered peers.
+add_executable(test_system_discovery test_discovery.cpp)
+target_link_libraries(test_system_discovery PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(test_system_discovery PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+kairos_reserve_domains(_discovery_domains 7)
+target_compile_definitions(test_system_discovery PRIVATE KAIROS_TEST_DOMAIN_BASE=${_discovery_domains} KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_PROBE_BIN="$<TARGET_FILE:kairos-dds-probe>" KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+foreach(_v cyclone fastdds)
+  if(TARGET kairos_dds_${_v})
+    string(TOUPPER ${_v} _V)
+    target_compile_definitions(test_system_discovery PRIVATE KAIROS_TEST_${_V}=1)
+  endif()
+endforeach()
+add_dependencies(test_system_discovery kairos kairos-sim kairos-agent kairos-planner kairos-dds-probe)
+kairos_warnings(test_system_discovery)
+gtest_discover_tests(test_system_discovery PROPERTIES LABELS system TIMEOUT ${_timeout_300})

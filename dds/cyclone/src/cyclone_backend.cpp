@@ -16,7 +16,10 @@
 //    group, which every participant of the host has joined, so each agent
 //    receives and drops every vehicle's states and commands (O(N^2) work;
 //    bench/FINDINGS.md "Recording overhead"),
-//  - never enables iceoryx shared memory (it blocks/aborts without iox-roudi).
+//  - never enables iceoryx shared memory (it blocks/aborts without iox-roudi),
+//  - with KAIROS_DISCOVERY_INDEX/_PEERS (kairos run --discovery peers): a fixed
+//    participant index, multicast off, SPDP to the listed peers only
+//    (kairos/dds/discovery.hpp).
 // With CYCLONEDDS_URI set, Cyclone reads the user's configuration unchanged.
 #include <dds/dds.h>
 
@@ -25,10 +28,12 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "cyclone_convert.hpp"
 #include "kairos/dds/backend.hpp"
+#include "kairos/dds/discovery.hpp"
 
 namespace kairos::dds::cyclone {
 namespace {
@@ -150,16 +155,37 @@ struct Domain {
   }
 };
 
+// ---- discovery (kairos/dds/discovery.hpp) ----
+struct DiscoveryXml {
+  std::string allow_multicast;  // General/AllowMulticast
+  std::string discovery;        // the Discovery element
+};
+
+// Multicast SPDP (default), or static: a fixed ParticipantIndex, multicast off
+// and one Peer per listed participant at its own SPDP port (an address with a
+// port is that one locator, without Cyclone's 0..MaxAutoParticipantIndex
+// expansion).
+DiscoveryXml discovery_xml(int domain_id) {
+  const std::optional<StaticDiscovery> sd = static_discovery_from_env(domain_id);
+  if (!sd) {
+    // Auto indices up to the highest whose ports fit (Cyclone probes 0..max).
+    return {"spdp", "<Discovery><MaxAutoParticipantIndex>" + std::to_string(max_participant_index(domain_id)) +
+                        "</MaxAutoParticipantIndex><SPDPInterval>1s</SPDPInterval></Discovery>"};
+  }
+  std::string peers;
+  for (const DiscoveryPeer& p : sd->peers) {
+    if (p.index == sd->index && p.address == "127.0.0.1") continue;  // itself
+    peers += "<Peer address=\"" + p.address + ":" + std::to_string(discovery_port(domain_id, p.index)) + "\"/>";
+  }
+  return {"false", "<Discovery><ParticipantIndex>" + std::to_string(sd->index) + "</ParticipantIndex><Peers>" + peers +
+                       "</Peers><SPDPInterval>1s</SPDPInterval></Discovery>"};
+}
+
 std::string default_config(int domain_id) {
-  // Ports: 7400 + 250*domain + 10 + 2*index (+1 for user traffic) must stay
-  // <= 65535 and inside the domain's 250-port block.
-  const int by_port = (65535 - 7400 - 250 * domain_id - 11) / 2;
-  const int max_index = by_port < 119 ? by_port : 119;
+  const DiscoveryXml disc = discovery_xml(domain_id);
   return "<CycloneDDS><Domain Id=\"any\">"
          "<General><Interfaces><NetworkInterface autodetermine=\"true\"/></Interfaces>"
-         "<AllowMulticast>spdp</AllowMulticast></General>"
-         "<Discovery><MaxAutoParticipantIndex>" + std::to_string(max_index) +
-         "</MaxAutoParticipantIndex><SPDPInterval>1s</SPDPInterval></Discovery>"
+         "<AllowMulticast>" + disc.allow_multicast + "</AllowMulticast></General>" + disc.discovery +
          // One receive thread per process instead of two or three: 64 agents
          // matched in 8.4-8.7 s instead of 10.4-10.6 s (bench/FINDINGS.md).
          "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads>"

@@ -10,11 +10,14 @@
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+
+#include "kairos/dds/discovery.hpp"
 
 namespace kairos::dds::fastdds {
 
@@ -100,6 +103,38 @@ std::uint32_t peer_range(const fd::DomainParticipantQos& q, int domain_id) {
   return static_cast<std::uint32_t>(std::min(n, want));
 }
 
+// ---- static discovery (kairos/dds/discovery.hpp) ----
+// A fixed participant id (hence fixed ports), SPDP only by unicast to the
+// listed peers (each at its participant's metatraffic unicast port, no port
+// range), and no multicast listening: the builtin locators are one unicast
+// ANY locator (every interface, this id's port). Not when the XML profile
+// chose any of these itself.
+void apply_static_discovery(fd::DomainParticipantQos& q, const fd::DomainParticipantQos& lib, int domain_id) {
+  const std::optional<StaticDiscovery> sd = static_discovery_from_env(domain_id);
+  if (!sd) return;
+  auto& w = q.wire_protocol();
+  auto& b = w.builtin;
+  const auto& lb = lib.wire_protocol().builtin;
+  if (!(b.initialPeersList == lb.initialPeersList) || w.participant_id != lib.wire_protocol().participant_id ||
+      !(b.metatrafficUnicastLocatorList == lb.metatrafficUnicastLocatorList) ||
+      !(b.metatrafficMulticastLocatorList == lb.metatrafficMulticastLocatorList))
+    return;  // the user's XML profile rules
+  w.participant_id = sd->index;
+  for (const DiscoveryPeer& p : sd->peers) {
+    if (p.index == sd->index && p.address == "127.0.0.1") continue;  // itself
+    Locator_t loc;
+    loc.kind = LOCATOR_KIND_UDPv4;
+    IPLocator::setIPv4(loc, p.address);
+    loc.port = static_cast<std::uint32_t>(discovery_port(domain_id, p.index));
+    b.initialPeersList.push_back(loc);
+  }
+  Locator_t any;
+  any.kind = LOCATOR_KIND_UDPv4;
+  any.port = 0;  // Fast DDS fills in this participant id's metatraffic unicast port
+  IPLocator::setIPv4(any, 0, 0, 0, 0);
+  b.metatrafficUnicastLocatorList.push_back(any);
+}
+
 }  // namespace
 
 void load_profiles_once() {
@@ -165,8 +200,10 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
   const auto& ld = lb.discovery_config;
   // Peers from an XML profile or KAIROS_FASTDDS_PEERS mean hosts that
   // multicast may not reach (other subnets).
-  const bool user_peers = !(b.initialPeersList == lb.initialPeersList) || env("KAIROS_FASTDDS_PEERS") != nullptr;
-  if (b.initialPeersList == lb.initialPeersList) {
+  const bool static_peers = static_discovery_from_env(domain_id).has_value();
+  if (static_peers) apply_static_discovery(q, lib, domain_id);
+  const bool user_peers = !static_peers && (!(b.initialPeersList == lb.initialPeersList) || env("KAIROS_FASTDDS_PEERS") != nullptr);
+  if (!static_peers && b.initialPeersList == lb.initialPeersList) {
     // Multicast as by default, plus unicast localhost (and user peers): a peer
     // that does not listen to multicast is reached by the first announcements.
     // Unicast localhost first: Cyclone answers a unicast SPDP at once but not a
