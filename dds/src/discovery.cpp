@@ -1,6 +1,12 @@
 #include "kairos/dds/discovery.hpp"
 
 #include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
 
 #include <algorithm>
 #include <cstdlib>
@@ -103,6 +109,23 @@ std::optional<StaticDiscovery> static_discovery_from_env(int domain_id) {
       throw Error(std::string(kDiscoveryPeersEnv) + ": participant index " + std::to_string(p.index) + " is above " +
                   std::to_string(max) + " (domain " + std::to_string(domain_id) + ")");
   return d;
+}
+
+void require_index_free(int domain_id, int index) {
+  for (int port : {discovery_port(domain_id, index), discovery_port(domain_id, index) + 1}) {
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    if (fd < 0) return;  // cannot tell: the vendor reports its own failure
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_ANY);
+    const bool taken = ::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 && errno == EADDRINUSE;
+    ::close(fd);
+    if (taken)
+      throw Error("static discovery: participant index " + std::to_string(index) + " (UDP port " + std::to_string(port) +
+                  ") on domain " + std::to_string(domain_id) +
+                  " is taken by another DDS participant on this host; give the run a domain of its own or use --discovery multicast");
+  }
 }
 
 }  // namespace kairos::dds

@@ -91,6 +91,8 @@ DiscoveryPlan plan_discovery(const DiscoveryRequest& r, std::string* error) {
     p.why = "--secure";
   } else if (r.multi_host && r.hosts.empty()) {
     p.why = "--only without --peers";
+  } else if (r.domain_given && r.hosts.empty()) {
+    p.why = "--domain without --peers: other tools may join it";
   } else if (needed - 1 > max_index) {
     p.why = std::to_string(needed) + " participants exceed the domain's " + std::to_string(max_index + 1) + " indices";
   } else {

@@ -28,12 +28,16 @@ struct DiscoveryRequest {
   int domain = 0;
   bool multi_host = false;    ///< --only given
   bool secure = false;        ///< --secure given
+  bool domain_given = false;  ///< --domain given (else a fresh one of this run's own)
 };
 
 /// The run's choice, or "" replaced by a one-line error (bad usage, exit 3)
-/// in *error. auto: peers for a run on this host (or with --peers) when the
-/// indices fit the domain's ports; multicast with --secure (not measured),
-/// with CYCLONEDDS_URI or a Fast DDS XML profile (the user's configuration
+/// in *error. auto: peers for a run on this host on a fresh domain of its own
+/// (or with --peers) when the indices fit the domain's ports; multicast with
+/// --domain and no --peers (tools such as kairos-record or kairos-foxglove
+/// may join that domain, and they find a run by multicast only; a fixed
+/// index could also collide with theirs), with --secure (not measured), with
+/// CYCLONEDDS_URI or a Fast DDS XML profile (the user's configuration
 /// rules), or with --only and no --peers (the other hosts unknown).
 DiscoveryPlan plan_discovery(const DiscoveryRequest& r, std::string* error);
 

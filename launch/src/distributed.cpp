@@ -86,7 +86,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
   const int domain =
       d.domain >= 0 ? d.domain : fresh_domain(d.secure_dir.empty() ? dds::kMaxDomainId : security::kMaxSecureDomainId);
   std::string disc_error;
-  const DiscoveryPlan disc = plan_discovery({d.discovery, d.peers, d.sims, rs.agents, domain, d.only_set, !d.secure_dir.empty()},
+  const DiscoveryPlan disc = plan_discovery({d.discovery, d.peers, d.sims, rs.agents, domain, d.only_set, !d.secure_dir.empty(), d.domain >= 0},
                                             &disc_error);
   if (!disc_error.empty()) {
     std::fprintf(stderr, "kairos: %s\n", disc_error.c_str());

@@ -4,9 +4,13 @@
 //    never sees them (nothing of theirs is multicast): the mode is real;
 //  - a lockstep catch over peers discovery, per vendor and mixed, writes the
 //    in-process run's trajectory.csv byte for byte;
-//  - bad settings are one line and exit 3; a run whose peers never answer
-//    ends with exit 2 within its --timeout-s.
+//  - bad settings are one line and exit 3; a fixed index whose port another
+//    process holds is one line and exit 2 on each vendor; a run whose peers
+//    never answer ends with exit 2 within its --timeout-s.
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <string>
 #include <thread>
@@ -143,7 +147,7 @@ TEST(Discovery, BadSettingsAreOneLineAndExit3) {
       {{"--discovery", "gossip"}, {}, "--discovery 'gossip' is not auto, multicast or peers"},
       {{"--discovery", "peers", "--peers", "10.0.0.300"}, {}, "--peers: '10.0.0.300' is not an IPv4 address"},
       {{"--discovery", "multicast", "--peers", "127.0.0.1"}, {}, "--peers lists hosts for --discovery peers"},
-      {{"--discovery", "peers", "--agents", "200"}, {}, "202 participants need indices up to 201"},
+      {{"--discovery", "peers", "--agents", "200"}, {}, "203 participants need indices up to 202"},
       {{"--discovery", "peers"}, {"CYCLONEDDS_URI=<CycloneDDS/>"}, "CYCLONEDDS_URI is set"},
   };
   for (const Case& c : cases) {
@@ -171,4 +175,31 @@ TEST(Discovery, UnansweredPeersEndTheRunWithExit2WithinItsBudget) {
   EXPECT_EQ(p.exit_code, 2) << p.output;
   EXPECT_NE(p.output.find("run exceeded its 8 s budget"), std::string::npos) << p.output;
   EXPECT_LT(wall, 8.0 + 10.0) << "the launcher's 8 s budget, plus its stop grace";
+}
+
+// Another process holds participant index 3's SPDP port: a peers-mode
+// participant with that index says so in one line and the probe exits 2.
+TEST(Discovery, ATakenIndexIsOneLineAndExit2) {
+  const int dom = kDomainBase + 1;
+  const int port = 7400 + 250 * dom + 10 + 2 * 3;
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0) << "port " << port << " busy before the test";
+  for (const std::string& v : vendors()) {
+    SCOPED_TRACE(v);
+    const ProcessResult p = run_process({kProbe, "--dds", v, "--domain", std::to_string(dom), "--role", "reader", "--type",
+                                         "plan", "--count", "1", "--timeout-ms", "3000"},
+                                        std::chrono::seconds(30), {"KAIROS_DISCOVERY_INDEX=3", "KAIROS_DISCOVERY_PEERS=4@127.0.0.1"});
+    EXPECT_EQ(p.exit_code, 2) << p.output;
+    EXPECT_NE(p.output.find("participant index 3 (UDP port " + std::to_string(port) + ") on domain " + std::to_string(dom) +
+                            " is taken by another DDS participant"),
+              std::string::npos)
+        << p.output;
+    EXPECT_EQ(count_lines(p.output), 1) << p.output;
+  }
+  ::close(fd);
 }

@@ -167,6 +167,7 @@ struct DiscoveryXml {
 // expansion).
 DiscoveryXml discovery_xml(int domain_id) {
   const std::optional<StaticDiscovery> sd = static_discovery_from_env(domain_id);
+  if (sd) require_index_free(domain_id, sd->index);
   if (!sd) {
     // Auto indices up to the highest whose ports fit (Cyclone probes 0..max).
     return {"spdp", "<Discovery><MaxAutoParticipantIndex>" + std::to_string(max_participant_index(domain_id)) +

@@ -119,6 +119,7 @@ void apply_static_discovery(fd::DomainParticipantQos& q, const fd::DomainPartici
       !(b.metatrafficUnicastLocatorList == lb.metatrafficUnicastLocatorList) ||
       !(b.metatrafficMulticastLocatorList == lb.metatrafficMulticastLocatorList))
     return;  // the user's XML profile rules
+  require_index_free(domain_id, sd->index);
   w.participant_id = sd->index;
   for (const DiscoveryPeer& p : sd->peers) {
     if (p.index == sd->index && p.address == "127.0.0.1") continue;  // itself

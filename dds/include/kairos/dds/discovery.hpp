@@ -56,4 +56,9 @@ std::string format_discovery_peers(const std::vector<DiscoveryPeer>& peers);
 /// the index does not fit the domain's ports.
 std::optional<StaticDiscovery> static_discovery_from_env(int domain_id);
 
+/// Throws Error (one line naming the index, its ports and the fix) when a
+/// UDP port of participant `index` in `domain_id` is already bound on this
+/// host (another participant on the same domain holds that index).
+void require_index_free(int domain_id, int index);
+
 }  // namespace kairos::dds
