@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdint>
 
 #include <algorithm>
@@ -56,6 +57,18 @@ int max_participant_index(int domain_id) {
 
 int discovery_port(int domain_id, int index) {
   return kPortBase + kDomainGain * domain_id + kOffsetMetaUnicast + kParticipantGain * index;
+}
+
+int max_domain_below_ephemeral_ports() {
+  int low = 32768;
+  if (FILE* f = std::fopen("/proc/sys/net/ipv4/ip_local_port_range", "r")) {
+    int lo = 0, hi = 0;
+    if (std::fscanf(f, "%d %d", &lo, &hi) == 2 && lo > 0) low = lo;
+    std::fclose(f);
+  }
+  const int last_offset = kOffsetUserUnicast + kParticipantGain * max_participant_index(0);  // 249
+  const int d = (low - 1 - kPortBase - last_offset) / kDomainGain;
+  return std::clamp(d, 1, kMaxDomainId);
 }
 
 std::vector<DiscoveryPeer> parse_discovery_peers(const std::string& text) {

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -83,8 +84,11 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
                  s.path.c_str());
     return node::kExitUsage;
   }
-  const int domain =
-      d.domain >= 0 ? d.domain : fresh_domain(d.secure_dir.empty() ? dds::kMaxDomainId : security::kMaxSecureDomainId);
+  const int max_fresh = d.secure_dir.empty() ? dds::kMaxDomainId : security::kMaxSecureDomainId;
+  // Peers discovery fixes ports: a fresh domain below the ephemeral port range.
+  const int domain = d.domain >= 0 ? d.domain
+                                   : fresh_domain(d.discovery == "multicast" ? max_fresh
+                                                                             : std::min(max_fresh, dds::max_domain_below_ephemeral_ports()));
   std::string disc_error;
   const DiscoveryPlan disc = plan_discovery({d.discovery, d.peers, d.sims, rs.agents, domain, d.only_set, !d.secure_dir.empty(), d.domain >= 0},
                                             &disc_error);

@@ -44,6 +44,11 @@ inline constexpr const char* kDiscoveryPeersEnv = "KAIROS_DISCOVERY_PEERS";
 int max_participant_index(int domain_id);
 /// The SPDP (metatraffic unicast) port of participant `index` in `domain_id`.
 int discovery_port(int domain_id, int index);
+/// The highest domain id whose ports (every index) lie below the kernel's
+/// ephemeral port range (net.ipv4.ip_local_port_range; 100 for its default
+/// 32768): above it any process's ephemeral socket may hold a fixed index's
+/// port (seen: Fast DDS N = 64, index 40 of domain 165).
+int max_domain_below_ephemeral_ports();
 
 /// "1@10.0.0.2,0@127.0.0.1" -> peers; throws Error naming the bad item.
 std::vector<DiscoveryPeer> parse_discovery_peers(const std::string& text);
