@@ -122,16 +122,24 @@ void fill(msg::AgentStatus& m, std::uint64_t index, std::uint32_t n_keys) {
   m.phase = static_cast<std::uint8_t>(index % 5);
 }
 
+void fill(msg::TargetFix& m, std::uint64_t index, std::uint32_t n_keys) {
+  fill_all(m, index);
+  m.target = key_of(index, n_keys);
+  m.step = index;
+}
+
 std::uint64_t index_of(const msg::VehicleState& m) { return m.step; }
 std::uint64_t index_of(const msg::Command& m) { return m.step; }
 std::uint64_t index_of(const msg::Plan& m) { return m.plan_id; }
 std::uint64_t index_of(const msg::SwarmState& m) { return m.step; }
 std::uint64_t index_of(const msg::AgentStatus& m) { return m.step; }
+std::uint64_t index_of(const msg::TargetFix& m) { return m.step; }
 
 std::string mismatch(const msg::VehicleState& m, std::uint32_t k) { return check(m, k, "VehicleState"); }
 std::string mismatch(const msg::Command& m, std::uint32_t k) { return check(m, k, "Command"); }
 std::string mismatch(const msg::Plan& m, std::uint32_t k) { return check(m, k, "Plan"); }
 std::string mismatch(const msg::SwarmState& m, std::uint32_t k) { return check(m, k, "SwarmState"); }
 std::string mismatch(const msg::AgentStatus& m, std::uint32_t k) { return check(m, k, "AgentStatus"); }
+std::string mismatch(const msg::TargetFix& m, std::uint32_t k) { return check(m, k, "TargetFix"); }
 
 }  // namespace kairos::dds::pattern

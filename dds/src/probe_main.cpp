@@ -85,6 +85,7 @@ kd::QosProfile default_qos(kd::TopicType t) {
     case kd::TopicType::Plan: return kd::QosProfile::Plan;
     case kd::TopicType::SwarmState: return kd::QosProfile::Swarm;
     case kd::TopicType::AgentStatus: return kd::QosProfile::Status;
+    case kd::TopicType::TargetFix: return kd::QosProfile::Stream;
   }
   return kd::QosProfile::State;
 }
@@ -413,6 +414,7 @@ int main(int argc, char** argv) {
       case kd::TopicType::Plan: return dispatch_rw<kd::msg::Plan>(*p, a, q);
       case kd::TopicType::SwarmState: return dispatch_rw<kd::msg::SwarmState>(*p, a, q);
       case kd::TopicType::AgentStatus: return dispatch_rw<kd::msg::AgentStatus>(*p, a, q);
+      case kd::TopicType::TargetFix: return dispatch_rw<kd::msg::TargetFix>(*p, a, q);
     }
   } catch (const kd::SecurityError& e) {
     std::fprintf(stderr, "kairos-dds-probe: %s\n", e.what());

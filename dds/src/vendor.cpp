@@ -70,6 +70,7 @@ const char* type_name(TopicType t) {
     case TopicType::Plan: return "kairos::msg::Plan";
     case TopicType::SwarmState: return "kairos::msg::SwarmState";
     case TopicType::AgentStatus: return "kairos::msg::AgentStatus";
+    case TopicType::TargetFix: return "kairos::msg::TargetFix";
   }
   return "?";
 }
@@ -81,13 +82,14 @@ const char* short_name(TopicType t) {
     case TopicType::Plan: return "plan";
     case TopicType::SwarmState: return "swarm";
     case TopicType::AgentStatus: return "status";
+    case TopicType::TargetFix: return "target";
   }
   return "?";
 }
 
 std::optional<TopicType> parse_topic_type(std::string_view n) {
   for (TopicType t : {TopicType::VehicleState, TopicType::Command, TopicType::Plan, TopicType::SwarmState,
-                      TopicType::AgentStatus})
+                      TopicType::AgentStatus, TopicType::TargetFix})
     if (n == short_name(t)) return t;
   return std::nullopt;
 }

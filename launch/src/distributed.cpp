@@ -75,10 +75,8 @@ void print_summary(const std::string& dir) {
 int run_distributed(const scenario::Scenario& s, const RunOptions& o, const DistributedOptions& d,
                     const std::atomic<bool>& stop) {
   const RunSetup rs = resolve(s, o);
-  if (s.replans()) {
-    // The processes do not re-plan yet: a distributed run would fly the first plan only.
-    std::fprintf(stderr, "kairos: %s: a moving target or faults are re-planned in process only so far; add --inprocess\n",
-                 s.path.c_str());
+  if (s.replans() && d.sims > 1) {
+    std::fprintf(stderr, "kairos: %s re-plans (a moving target or faults): fly it with one sim (drop --sims)\n", s.path.c_str());
     return node::kExitUsage;
   }
   const int domain =

@@ -117,7 +117,7 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
     const auto& measured = world.measure();
     replan.step(k, world, pilots);
     for (std::size_t i = 0; i < rs.agents; ++i) {
-      commands[i] = pilots[i].update(t, s.dt_s, measured[i]);
+      commands[i] = replan.removed(i) ? core::Command{} : pilots[i].update(t, s.dt_s, measured[i]);
       truth[i] = world.truth(i);
     }
     recorder.record(k, truth, measured, commands);

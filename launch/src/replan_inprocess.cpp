@@ -38,6 +38,8 @@ void InprocessReplan::step(std::uint64_t k, world::World& world, std::vector<age
   for (const auto& [at, id] : faults_)
     if (at == k) {
       world.stop_motors(id);
+      removed_.resize(pilots.size(), 0);
+      removed_[id] = 1;
       recorder_.remove(id);
       planner_->remove(id);
     }

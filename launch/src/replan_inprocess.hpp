@@ -32,6 +32,9 @@ class InprocessReplan {
   /// at k, the target's fix of k, a revision if one is due (every pilot of
   /// the team switches at k: the planner's input and the switch are one step).
   void step(std::uint64_t k, world::World& world, std::vector<agent::Pilot>& pilots);
+  /// Vehicle i was taken out by a scripted fault: its agent is gone, it sends
+  /// no command from that step on (as over DDS).
+  bool removed(std::size_t i) const { return i < removed_.size() && removed_[i]; }
 
  private:
   std::optional<plan::CatchReplanner> planner_;
@@ -40,6 +43,7 @@ class InprocessReplan {
   std::FILE* target_csv_ = nullptr;
   std::FILE* revisions_csv_ = nullptr;
   std::vector<Eigen::Vector3d> positions_;
+  std::vector<char> removed_;
 };
 
 }  // namespace kairos::launch

@@ -116,6 +116,7 @@ std::unique_ptr<Out> out_for(const mcap::McapReader& r, const mcap::McapReader::
   if (t == topics::kPlan.name) return typed(topics::kPlan, r, c, lossless);
   if (t == topics::kSwarm.name) return typed(topics::kSwarm, r, c, lossless);
   if (t == topics::kStatus.name) return typed(topics::kStatus, r, c, lossless);
+  if (t == topics::kTarget.name) return typed(topics::kTarget, r, c, lossless);
   if (auto id = vehicle_id(t, "state")) {
     vehicles = std::max(vehicles, *id + 1);
     return typed(topics::vehicle_state(*id), r, c, lossless);

@@ -40,5 +40,6 @@ void to_cdr(const dds::msg::Command& m, std::vector<std::uint8_t>& out) { serial
 void to_cdr(const dds::msg::Plan& m, std::vector<std::uint8_t>& out) { serialize(m, out); }
 void to_cdr(const dds::msg::SwarmState& m, std::vector<std::uint8_t>& out) { serialize(m, out); }
 void to_cdr(const dds::msg::AgentStatus& m, std::vector<std::uint8_t>& out) { serialize(m, out); }
+void to_cdr(const dds::msg::TargetFix& m, std::vector<std::uint8_t>& out) { serialize(m, out); }
 
 }  // namespace kairos::mcap

@@ -78,5 +78,6 @@ void from_cdr(const std::uint8_t* d, std::size_t n, dds::msg::Command& m) { dese
 void from_cdr(const std::uint8_t* d, std::size_t n, dds::msg::Plan& m) { deserialize(d, n, m); }
 void from_cdr(const std::uint8_t* d, std::size_t n, dds::msg::SwarmState& m) { deserialize(d, n, m); }
 void from_cdr(const std::uint8_t* d, std::size_t n, dds::msg::AgentStatus& m) { deserialize(d, n, m); }
+void from_cdr(const std::uint8_t* d, std::size_t n, dds::msg::TargetFix& m) { deserialize(d, n, m); }
 
 }  // namespace kairos::mcap

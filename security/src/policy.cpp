@@ -18,6 +18,7 @@ Grant grant_for(const std::string& identity, std::size_t agents) {
   if (identity == sim_identity()) {
     // kairos-sim: states out, commands and status in, the plans it records.
     g.publish.push_back(topics::kSwarm.name);
+    g.publish.push_back(topics::kTarget.name);
     for (std::size_t i = 0; i < agents; ++i) g.publish.push_back(topics::vehicle_state(i).name);
     for (std::size_t i = 0; i < agents; ++i) g.subscribe.push_back(topics::vehicle_command(i).name);
     g.subscribe.push_back(topics::kStatus.name);
@@ -26,6 +27,7 @@ Grant grant_for(const std::string& identity, std::size_t agents) {
     // kairos-planner: plans from the sim's step-0 swarm states.
     g.publish.push_back(topics::kPlan.name);
     g.subscribe.push_back(topics::kSwarm.name);
+    g.subscribe.push_back(topics::kTarget.name);
   } else if (identity == monitor_identity()) {
     g.subscribe.push_back("kairos/*");  // every topic of topics.hpp
   } else if (identity.rfind("agent-", 0) == 0 && identity.size() > 6 &&

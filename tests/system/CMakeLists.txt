@@ -88,3 +88,21 @@ endif()
 add_dependencies(test_system_shard kairos kairos-sim kairos-agent kairos-planner)
 kairos_warnings(test_system_shard)
 gtest_discover_tests(test_system_shard PROPERTIES LABELS system TIMEOUT ${_timeout_600})
+
+# The running catch over DDS (issue #16): catch-drift (N = 2 on both vendors,
+# N = 8 on Cyclone) and catch-loss in lockstep, each equal to its in-process run.
+add_executable(test_system_replan test_replan.cpp)
+target_link_libraries(test_system_replan PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_system_replan PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+kairos_reserve_domains(_replan_domains 5)
+target_compile_definitions(test_system_replan PRIVATE KAIROS_TEST_DOMAIN_BASE=${_replan_domains} KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+if(TARGET kairos_dds_fastdds)
+  target_compile_definitions(test_system_replan PRIVATE KAIROS_TEST_FASTDDS=1)
+endif()
+if(TARGET kairos_dds_cyclone)
+  target_compile_definitions(test_system_replan PRIVATE KAIROS_TEST_CYCLONE=1)
+endif()
+add_dependencies(test_system_replan kairos kairos-sim kairos-agent kairos-planner)
+kairos_warnings(test_system_replan)
+gtest_discover_tests(test_system_replan PROPERTIES LABELS system TIMEOUT ${_timeout_600})

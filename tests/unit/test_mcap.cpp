@@ -382,13 +382,13 @@ TEST(KairosCdr, LayoutsFollowXcdr1Alignment) {
   v.step = 0x1112131415161718;
   v.stamp_ns = -2;
   to_cdr(v, b);
-  ASSERT_EQ(b.size(), 4u + 136u);  // u32, pad 4, u64, 14 doubles, i64
+  ASSERT_EQ(b.size(), 4u + 140u);  // u32, pad 4, u64, 14 doubles, i64, u32
   EXPECT_EQ(Bytes(b.begin(), b.begin() + 4), (Bytes{0, 1, 0, 0}));
   Cur c{b, 4, b.size()};
   EXPECT_EQ(c.get<std::uint32_t>(), 0x01020304u);
   EXPECT_EQ(c.get<std::uint32_t>(), 0u);  // padding
   EXPECT_EQ(c.get<std::uint64_t>(), 0x1112131415161718u);
-  c.p = b.size() - 8;
+  c.p = b.size() - 12;
   EXPECT_EQ(c.get<std::uint64_t>(), ~std::uint64_t{1});
 
   msg::AgentStatus st;

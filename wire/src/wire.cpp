@@ -50,6 +50,7 @@ msg::VehicleState to_msg(std::uint32_t id, std::uint64_t step, double t_s, const
                              [&](F<&VS::q_wb>, auto& v) { put_q(v, x.q_wb); },
                              [&](F<&VS::omega_b>, auto& v) { put3(v, x.omega_b); },
                              [&](F<&VS::stamp_ns>, auto& v) { v = stamp_ns; },
+                             [&](F<&VS::plan_id>, auto& v) { v = 0; },  // the sim's lockstep gate sets it
                          });
   return m;
 }
@@ -58,7 +59,7 @@ core::VehicleState from_msg(const msg::VehicleState& m) {
   core::VehicleState x;
   msg::for_each_field(m, Designated{
                              // Addressing and timing: the node's business, not the core state.
-                             Ignore<&VS::id, &VS::step, &VS::t_s, &VS::stamp_ns>{},
+                             Ignore<&VS::id, &VS::step, &VS::t_s, &VS::stamp_ns, &VS::plan_id>{},
                              [&](F<&VS::p_w>, const auto& v) { x.p_w = get3(v); },
                              [&](F<&VS::v_w>, const auto& v) { x.v_w = get3(v); },
                              [&](F<&VS::q_wb>, const auto& v) { x.q_wb = get_q(v); },

@@ -141,6 +141,30 @@ void AgentNode::drain_plans() {
   }
 }
 
+// Lockstep: the sim stamps each state with the plan revision its command is
+// computed with; it sent the state only once it held that revision itself,
+// so the Plan sample is on its way here: wait for it (bounded).
+bool AgentNode::await_plan(std::uint32_t plan_id) {
+  const auto held = [&] { return pending_ ? pending_->plan_id : pilot_->plan_id(); };
+  if (plan_id <= held()) return true;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o_.idle_timeout_s);
+  while (held() < plan_id) {
+    if (stop_.load()) return false;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      std::fprintf(stderr,
+                   "kairos-agent: vehicle %u: the sim's state asks for plan revision %u but only %u arrived within %.0f s "
+                   "(is kairos-planner still running on domain %d?)\n",
+                   o_.id, plan_id, held(), o_.idle_timeout_s, o_.domain);
+      plan_wait_failed_ = true;
+      return false;
+    }
+    plan_r_.wait_for_data(kPollPeriod);
+    keep_alive();
+    drain_plans();
+  }
+  return true;
+}
+
 void AgentNode::adopt_due_plan(double t, const core::VehicleState& measured) {
   if (!pending_ || (!pending_->phases.empty() && t < pending_->phases.front().t_start_s)) return;
   plan::VehiclePlan next = std::move(*pending_);
@@ -194,6 +218,7 @@ void AgentNode::handle(const msg::VehicleState& s) {
   const core::VehicleState measured = wire::from_msg(s);
   const core::VehicleState given = predictor_ ? predictor_->predict(s.step, measured) : measured;
   drain_plans();
+  if (!await_plan(s.plan_id)) return;
   adopt_due_plan(t, given);
   core::Command c = pilot_->update(t, dt_used, given);
   if (predictor_) predictor_->sent(s.step, c);
@@ -246,6 +271,10 @@ int AgentNode::run() {
   for (;;) {
     drain_states();
     if (done_) break;
+    if (plan_wait_failed_) {
+      rc = node::kExitMiddleware;
+      break;
+    }
     keep_alive();
     if (stop_.load()) {
       rc = node::kExitInterrupted;

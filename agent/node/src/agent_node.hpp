@@ -46,6 +46,8 @@ struct AgentOptions {
 // controller and writes the command; no middleware callback runs kairos code
 // (dds.hpp: callbacks must be short), so nothing here is shared between threads.
 // Plan revisions are taken on this thread too, before each step's command: a
+// state stamped with a plan_id above the one held waits (bounded) for that
+// revision (lockstep re-planning, so every agent switches at the same step); a
 // Plan sample for this vehicle with a plan_id above the one flown is held and
 // adopted (agent::Pilot::replan) at the first step whose t is at or after its
 // first phase's t_start_s (the planner's "from now"; a plan that arrives later
@@ -65,6 +67,7 @@ class AgentNode {
   void drain_states();                           // takes every state sample, handles the newest
   void drain_plans();                            // takes every plan sample, keeps the newest revision for us
   void adopt_due_plan(double t, const core::VehicleState& measured);  // replan() once the revision is due
+  bool await_plan(std::uint32_t plan_id);  // lockstep: holds revision plan_id (waits, bounded); false: stop
   void handle(const dds::msg::VehicleState& s);  // one state -> one command
   int wait_plan();                               // -1 on success, else exit code
   int wait_matched();                            // -1 once the sim's endpoints match, else exit code
@@ -90,6 +93,7 @@ class AgentNode {
   bool hung_ = false;
   bool done_ = false;  // the last step is answered
   bool first_state_ = false;
+  bool plan_wait_failed_ = false;
   std::int64_t last_state_ns_ = 0;
 };
 

@@ -10,6 +10,8 @@
 //   exit-at-step:K  calls _exit(1) at step K (a crash: no clean DDS shutdown)
 // Exit codes: 0 answered the last step, 2 middleware / sim gone / no plan,
 // 3 usage (bad flags, bad scenario, id not in the plan), 130 SIGINT/SIGTERM.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "agent_node.hpp"
@@ -57,6 +59,14 @@ int main(int argc, char** argv) {
     if (!controller_text.empty()) o.controller.type = *control::parse_controller_type(controller_text);
     o.dt_s = s.dt_s;
     o.last_step = scenario::last_step(s);
+    // A scripted loss of this vehicle (section faults): the sim stops its
+    // motors at that step and sends it no state from there; its agent is done
+    // with the step before.
+    for (const scenario::Fault& f : s.faults)
+      if (f.vehicle == id) {
+        const auto lost = static_cast<std::uint64_t>(std::llround(f.lost_at_s / s.dt_s));
+        o.last_step = std::min(o.last_step, lost > 0 ? lost - 1 : 0);
+      }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos-agent: %s\n", e.what());
     return node::kExitUsage;

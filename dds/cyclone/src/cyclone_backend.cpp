@@ -96,12 +96,14 @@ const TypeOps& ops(TopicType t) {
   static const TypeOps pl = ops_for<msg::Plan, kairos_msg_Plan>(&kairos_msg_Plan_desc);
   static const TypeOps sw = ops_for<msg::SwarmState, kairos_msg_SwarmState>(&kairos_msg_SwarmState_desc);
   static const TypeOps st = ops_for<msg::AgentStatus, kairos_msg_AgentStatus>(&kairos_msg_AgentStatus_desc);
+  static const TypeOps tf = ops_for<msg::TargetFix, kairos_msg_TargetFix>(&kairos_msg_TargetFix_desc);
   switch (t) {
     case TopicType::VehicleState: return vs;
     case TopicType::Command: return cm;
     case TopicType::Plan: return pl;
     case TopicType::SwarmState: return sw;
     case TopicType::AgentStatus: return st;
+    case TopicType::TargetFix: return tf;
   }
   return vs;
 }
@@ -113,6 +115,7 @@ union AnySample {
   kairos_msg_Plan c;
   kairos_msg_SwarmState d;
   kairos_msg_AgentStatus e;
+  kairos_msg_TargetFix f;
 };
 
 // ---- QoS ------------------------------------------------------------------

@@ -362,6 +362,7 @@ class FastParticipant final : public Participant {
       case TopicType::Plan: return std::make_unique<FastWriter<msg::Plan>>(core_, topic, qos);
       case TopicType::SwarmState: return std::make_unique<FastWriter<msg::SwarmState>>(core_, topic, qos);
       case TopicType::AgentStatus: return std::make_unique<FastWriter<msg::AgentStatus>>(core_, topic, qos);
+      case TopicType::TargetFix: return std::make_unique<FastWriter<msg::TargetFix>>(core_, topic, qos);
     }
     throw Error("fastdds: unknown topic type");
   }
@@ -374,6 +375,7 @@ class FastParticipant final : public Participant {
       case TopicType::Plan: return std::make_unique<FastReader<msg::Plan>>(core_, topic, qos);
       case TopicType::SwarmState: return std::make_unique<FastReader<msg::SwarmState>>(core_, topic, qos);
       case TopicType::AgentStatus: return std::make_unique<FastReader<msg::AgentStatus>>(core_, topic, qos);
+      case TopicType::TargetFix: return std::make_unique<FastReader<msg::TargetFix>>(core_, topic, qos);
     }
     throw Error("fastdds: unknown topic type");
   }

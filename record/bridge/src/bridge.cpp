@@ -34,7 +34,7 @@ std::uint64_t realtime_ns() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000u + static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
-using Sample = std::variant<msg::VehicleState, msg::Command, msg::Plan, msg::SwarmState, msg::AgentStatus>;
+using Sample = std::variant<msg::VehicleState, msg::Command, msg::Plan, msg::SwarmState, msg::AgentStatus, msg::TargetFix>;
 struct Pending {
   Sample m;
   const std::string* topic;

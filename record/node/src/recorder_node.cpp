@@ -45,7 +45,7 @@ std::uint64_t realtime_ns() {
 
 std::uint64_t seconds_to_ns(double s) { return s > 0 ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0; }
 
-using Sample = std::variant<msg::VehicleState, msg::Command, msg::Plan, msg::SwarmState, msg::AgentStatus>;
+using Sample = std::variant<msg::VehicleState, msg::Command, msg::Plan, msg::SwarmState, msg::AgentStatus, msg::TargetFix>;
 struct Pending {
   Sample m;
   const std::string* topic;
@@ -187,12 +187,14 @@ class Writer {
     return log_ns;
   }
   std::uint64_t publish_ns(const msg::AgentStatus&, std::uint64_t log_ns) const { return log_ns; }
+  std::uint64_t publish_ns(const msg::TargetFix& m, std::uint64_t) const { return seconds_to_ns(m.t_s); }
 
   void feed(const msg::VehicleState& m) { view_->state(m); }
   void feed(const msg::Command& m) { view_->command(m); }
   void feed(const msg::Plan& m) { view_->plan(m); }
   void feed(const msg::SwarmState&) {}
   void feed(const msg::AgentStatus&) {}
+  void feed(const msg::TargetFix&) {}
 
   mcap::KairosRecording& rec_;
   std::optional<mcap::FoxgloveView> view_;

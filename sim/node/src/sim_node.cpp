@@ -67,10 +67,99 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop)
       envelope_(envelope_for(o_.scenario.airframe)),
       rejected_logged_(n_, 0),
       foreign_logged_(n_, 0),
-      loss_(n_) {}
+      loss_(n_),
+      replans_(o_.scenario.replans()) {
+  if (!replans_) return;
+  for (const scenario::Fault& f : scenario::faults_for(o_.scenario, o_.agents)) {
+    const auto it = std::find(ids_.begin(), ids_.end(), f.vehicle);
+    if (it != ids_.end())
+      faults_.emplace_back(static_cast<std::uint64_t>(std::llround(f.lost_at_s / o_.scenario.dt_s)),
+                           static_cast<std::size_t>(it - ids_.begin()));
+  }
+  if (o_.mode == Mode::kLockstep) mirror_.emplace(scenario::replanner_config(o_.scenario), o_.agents);
+  if (o_.scenario.target.moving() && o_.shard.index == 0) transport_.enable_target();
+  positions_.assign(o_.agents, Eigen::Vector3d::Zero());
+}
 
 void SimNode::publish_states(std::uint64_t k, const std::vector<char>& to) {
-  transport_.publish_states(k, world_->measured(), to);
+  transport_.publish_states(k, world_->measured(), to, stamp_plan_);
+}
+
+void SimNode::take_revisions() {
+  for (const dds::msg::Plan& pl : transport_.take_plans()) {
+    const auto it = std::find(ids_.begin(), ids_.end(), pl.vehicle_id);
+    if (it == ids_.end()) continue;
+    const auto i = static_cast<std::size_t>(it - ids_.begin());
+    if (pl.plan_id <= flown_plan_[i]) continue;
+    plan::VehiclePlan vp;
+    try {
+      vp = wire::from_msg(pl);
+    } catch (const wire::WireError&) {
+      continue;  // the agent ignores it too (and says why)
+    }
+    flown_plan_[i] = pl.plan_id;
+    recorder_->revise(i, std::move(vp), Eigen::Vector3d(pl.target_w[0], pl.target_w[1], pl.target_w[2]), 0.0);
+  }
+}
+
+bool SimNode::before_states(std::uint64_t k, const std::function<void()>& record_previous) {
+  bool recorded = false;
+  const auto record_first = [&] {
+    if (!recorded) record_previous();
+    recorded = true;
+  };
+  for (const auto& [at, i] : faults_) {
+    if (at != k) continue;
+    record_first();
+    world_->stop_motors(i);
+    recorder_->remove(i);
+    detector_.remove(i);
+    if (mirror_) mirror_->remove(ids_[i]);
+    std::fprintf(stderr, "kairos-sim: [%.3f s] vehicle %u out at t = %.3f s (step %llu): scripted fault, motors stopped\n",
+                 node::uptime_s(), ids_[i], world_->time_s(), static_cast<unsigned long long>(k));
+  }
+  if (const auto z = world_->measure_target(); z && o_.shard.index == 0) transport_.publish_target(k, world_->time_s(), *z);
+  if (!mirror_ || !mirror_->due(k)) return true;
+  record_first();
+  std::vector<core::VehicleState> truth(n_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    truth[i] = world_->truth(i);
+    positions_[ids_[i]] = truth[i].p_w;
+  }
+  std::uint32_t expected = 0;
+  try {
+    expected = mirror_->replan(k, positions_).plan_id;
+  } catch (const std::invalid_argument&) {
+    return true;  // nobody left to plan for
+  }
+  // The planner's input: the true states of step k (best effort: re-sent
+  // until the revision is here).
+  const std::int64_t input_ns = dds::monotonic_ns();
+  transport_.revision_input(expected, input_ns);
+  std::int64_t next_resend = input_ns;
+  for (;;) {
+    std::int64_t now = dds::monotonic_ns();
+    if (now >= next_resend) {
+      transport_.publish_swarm(k, truth, detector_.live_flags());
+      next_resend = now + kResendNs;
+    }
+    take_revisions();
+    bool all = true;
+    for (std::size_t i = 0; i < n_; ++i) all = all && (!detector_.live(i) || flown_plan_[i] >= expected);
+    if (all || stop_.load()) break;
+    now = dds::monotonic_ns();
+    if (now - input_ns >= step_timeout_ns_) {
+      std::fprintf(stderr,
+                   "kairos-sim: [%.3f s] plan revision %u, due at step %llu, did not arrive from kairos-planner within %d ms "
+                   "(is kairos-planner running on domain %d? --step-timeout-ms raises the bound)\n",
+                   node::uptime_s(), expected, static_cast<unsigned long long>(k), o_.step_timeout_ms, o_.domain);
+      gate_failed_ = true;
+      return false;
+    }
+    transport_.wait_plans(std::min<std::int64_t>({next_resend - now, kMaxWaitNs, input_ns + step_timeout_ns_ - now}));
+  }
+  stamp_plan_ = expected;
+  return true;
 }
 
 void SimNode::detect_locked(std::uint64_t k, std::int64_t now_ns) {
@@ -99,6 +188,7 @@ void SimNode::detect_locked(std::uint64_t k, std::int64_t now_ns) {
   for (const loss::Loss& l : detector_.evaluate(now_ns)) {
     VehicleLoss& v = loss_[l.vehicle];
     world_->stop_motors(l.vehicle);
+    if (mirror_) mirror_->remove(ids_[l.vehicle]);  // the planner sees it in the swarm's alive flags: re-planned next step
     v.lost = true;
     const CommandSlot& sl = transport_.slot(l.vehicle);
     if (l.cause == loss::Cause::kDied)
@@ -180,21 +270,33 @@ void SimNode::collect_playout_locked(std::uint64_t k, std::size_t i, const Comma
 void SimNode::advance(std::uint64_t k) {
   for (std::size_t i = 0; i < n_; ++i) truth_[i] = world_->truth(i);
   measured_k_ = world_->measured();  // recorded after state k+1 is out
+  bool recorded = false;
+  const Eigen::Vector3d target_k = world_->target().position();
+  const auto record_k = [&] {
+    if (replans_) {
+      take_revisions();
+      recorder_->target_at(target_k);
+    }
+    recorder_->record(k, truth_, measured_k_, commands_);
+    recorded = true;
+  };
   if (k < steps_) {
     world_->step(commands_);
     world_->measure();
+    if (replans_ && !before_states(k + 1, record_k)) return;
     request_ns_ = dds::monotonic_ns();
     detector_.request(k + 1, request_ns_);
     publish_states(k + 1, detector_.live_flags());  // first: the agents compute k+1 while we record k
   }
   if (k % 20 == 0 || k == k_tb_ || k == steps_) transport_.publish_swarm(k, truth_, detector_.live_flags());
-  recorder_->record(k, truth_, measured_k_, commands_);
+  if (!recorded) record_k();
 }
 
 // Waits for every live vehicle's answer to step k: re-sends the state to the
 // ones that have not answered, until they answer or are lost.
 record::ExitReason SimNode::run_lockstep() {
   world_->measure();
+  if (replans_ && !before_states(0, [] {})) return record::ExitReason::kInterrupted;
   request_ns_ = dds::monotonic_ns();
   detector_.request(0, request_ns_);
   publish_states(0, detector_.live_flags());
@@ -228,6 +330,7 @@ record::ExitReason SimNode::run_lockstep() {
     collect_locked(k);
     l.unlock();
     advance(k);
+    if (gate_failed_) return record::ExitReason::kInterrupted;
     if ((k + 1) % kAckEvery == 0 && transport_.states_shared()) transport_.drain_states(kAckWait);
   }
   return record::ExitReason::kCompleted;
@@ -244,6 +347,7 @@ record::ExitReason SimNode::run_realtime() {
   // wall-clock origin slips and the slip is reported (realtime_slip_s).
   const std::int64_t max_lag_ns = std::max<std::int64_t>(5'000'000, static_cast<std::int64_t>(5.0 * period_ns_f));
   world_->measure();
+  if (replans_) before_states(0, [] {});
   request_ns_ = t0;
   detector_.request(0, request_ns_);
   publish_states(0, detector_.live_flags());
@@ -272,6 +376,10 @@ record::ExitReason SimNode::run_realtime() {
 
 int SimNode::run() {
   const scenario::SimScenario& s = o_.scenario;
+  if (replans_ && o_.shard.count > 1) {
+    std::fprintf(stderr, "kairos-sim: %s re-plans (a moving target or faults): fly it on one sim (drop --shard)\n", s.name.c_str());
+    return node::kExitUsage;
+  }
   const std::string metrics_path = o_.out_dir + "/metrics.json";
   record::RunInfo info;
   info.scenario = s.name;
@@ -315,6 +423,22 @@ int SimNode::run() {
   ro.dt_s = s.dt_s;
   if (o_.shard.count > 1) ro.positions_path = o_.out_dir + "/" + kPositionsFile;
   recorder_ = std::make_unique<record::Recorder>(vplans, ro);
+  if (replans_) {
+    if (s.target.moving()) recorder_->follow_target(s.catch_mission.target_w);
+    flown_plan_.clear();
+    for (const auto& vp : vplans) flown_plan_.push_back(vp.plan_id);
+    // Every fix must reach the planner: its reader matched before the first.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(o_.start_timeout_s);
+    while (o_.scenario.target.moving() && o_.shard.index == 0 && !transport_.target_matched()) {
+      if (stop_.load()) return node::kExitInterrupted;
+      if (std::chrono::steady_clock::now() >= until) {
+        std::fprintf(stderr, "kairos-sim: nobody reads kairos/target on domain %d within %.0f s (is kairos-planner running?)\n",
+                     o_.domain, o_.start_timeout_s);
+        return node::kExitMiddleware;
+      }
+      std::this_thread::sleep_for(5ms);
+    }
+  }
   std::fprintf(stderr, "kairos-sim: %zu agent(s) ready after %.2f s; flying %s (%s, domain %d)\n", n_, time_to_start_s,
                info.mode.c_str(), info.dds.c_str(), o_.domain);
 
@@ -336,6 +460,7 @@ int SimNode::run() {
     v.lost = loss_[i].lost;
     v.lost_reason = loss_[i].reason;
     v.lost_at_s = loss_[i].lost_at_s;
+    v.replan_latency_max_s = std::max(v.replan_latency_max_s, 1e-9 * static_cast<double>(transport_.replan_latency_max_ns(i)));
     any_lost = any_lost || v.lost;
   }
   counts_lock.unlock();
@@ -346,7 +471,7 @@ int SimNode::run() {
   const bool completed = exit_reason == record::ExitReason::kCompleted;
   std::string why;
   info.success = completed && record::meets(m, shard_criteria(s.success, o_.shard), &why);
-  info.failure = completed ? why : "interrupted before the end";
+  info.failure = completed ? why : gate_failed_ ? "a plan revision did not arrive from kairos-planner" : "interrupted before the end";
   if (o_.shard.count > 1) {
     info.shard = shard_info(o_.shard, m, s.success);
     info.shard->dt_s = s.dt_s;
@@ -376,6 +501,7 @@ int SimNode::run() {
               m.sim_s, wall_s, wall_s > 0 ? m.sim_s / wall_s : 0.0, time_to_start_s, stats_.rtt_percentile_us(0.5),
               stats_.rtt_percentile_us(0.99));
   std::fflush(stdout);
+  if (gate_failed_) return node::kExitMiddleware;
   if (exit_reason == record::ExitReason::kInterrupted) return node::kExitInterrupted;
   return info.success && !any_lost ? node::kExitOk : node::kExitCriteria;
 }

@@ -10,11 +10,14 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "kairos/dds/dds.hpp"
+#include "kairos/plan/catch_replanner.hpp"
 #include "kairos/loss/loss_detector.hpp"
 #include "kairos/record/metrics_json.hpp"
 #include "kairos/record/recorder.hpp"
@@ -82,6 +85,16 @@ class SimNode {
   /// applies the losses at now_ns (locked).
   void detect_locked(std::uint64_t k, std::int64_t now_ns);
   void publish_states(std::uint64_t k, const std::vector<char>& to);
+  // Re-planning (scenario replans(): a moving target or scripted faults).
+  /// Step k, measured, before its states go out: the scripted faults of k,
+  /// the target's fix of k and, in lockstep, the gate: when a revision is due
+  /// at k (mirror_), the swarm sample of k goes to the planner and the states
+  /// of k wait (bounded) until the sim holds that revision for every vehicle
+  /// present; they are stamped with it. Records step k - 1 first when it
+  /// changes what the recorder holds. False: the revision never came.
+  bool before_states(std::uint64_t k, const std::function<void()>& record_previous);
+  /// Plan revisions received: to the recorder (their step's figures).
+  void take_revisions();
 
   SimOptions o_;
   const std::atomic<bool>& stop_;
@@ -107,6 +120,16 @@ class SimNode {
   std::vector<char> rejected_logged_;  // the first rejected / foreign command of each vehicle is named on stderr
   std::vector<char> foreign_logged_;
   std::vector<VehicleLoss> loss_;
+
+  // Re-planning.
+  bool replans_ = false;
+  std::vector<std::pair<std::uint64_t, std::size_t>> faults_;  // (step, local index)
+  std::optional<plan::CatchReplanner> mirror_;  // lockstep: which steps a revision is due at and its plan_id
+  std::vector<std::uint32_t> flown_plan_;       // newest plan_id handed to the recorder
+  std::uint32_t stamp_plan_ = 0;                // the plan_id states are stamped with
+  bool gate_failed_ = false;
+  Eigen::Vector3d target_k_ = Eigen::Vector3d::Zero();  // the target's true position at the step being recorded
+  std::vector<Eigen::Vector3d> positions_;      // by id, for the mirror
 };
 
 }  // namespace kairos::sim_node

@@ -46,7 +46,8 @@ Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, doubl
       envelope_(envelope),
       slots_(n_),
       agents_(n_),
-      awaiting_(n_, 0) {
+      awaiting_(n_, 0),
+      switches_(n_, {0u, 0}) {
   for (std::size_t i = 0; i < n_; ++i) local_[ids_[i]] = i;
   states_published_.assign(n_, 0);
   if (playout_steps > 0)
@@ -106,6 +107,10 @@ Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, doubl
       a.seen = true;
       a.phase = st->phase;
       a.note = st->note_str();
+      if (st->plan_switch_ns > 0 && st->plan_id != switches_[i].first) {
+        switches_[i] = {st->plan_id, st->plan_switch_ns};
+        note_switch_locked(a, st->plan_id, st->plan_switch_ns);
+      }
     }
   });
   status_r_.on_liveliness([this](const dds::LivelinessStatus& ls) {
@@ -150,13 +155,47 @@ void Transport::publish_swarm(std::uint64_t k, const std::vector<core::VehicleSt
   for (const msg::SwarmState& m : shard_swarm(shard_, n_total_, ids_, k, t, truth, live)) swarm_w_.write(m);
 }
 
-void Transport::publish_states(std::uint64_t k, const std::vector<core::VehicleState>& measured, const std::vector<char>& to) {
+void Transport::publish_states(std::uint64_t k, const std::vector<core::VehicleState>& measured, const std::vector<char>& to,
+                               std::uint32_t plan_id) {
   const double t = static_cast<double>(k) * dt_s_;
   for (std::size_t i = 0; i < n_; ++i)
     if (to[i]) {
-      state_w_[i].write(wire::to_msg(ids_[i], k, t, measured[i], dds::monotonic_ns()));
+      msg::VehicleState m = wire::to_msg(ids_[i], k, t, measured[i], dds::monotonic_ns());
+      m.plan_id = plan_id;
+      state_w_[i].write(m);
       ++states_published_[i];
     }
+}
+
+void Transport::enable_target() { target_w_ = dds::topics::kTarget.writer(*p_); }
+
+void Transport::publish_target(std::uint64_t k, double t_s, const Eigen::Vector3d& fix_w) {
+  msg::TargetFix m;
+  m.target = 0;
+  m.step = k;
+  m.t_s = t_s;
+  for (int a = 0; a < 3; ++a) m.p_w[static_cast<std::size_t>(a)] = fix_w[a];
+  m.stamp_ns = dds::monotonic_ns();
+  target_w_.write(m);
+}
+
+std::vector<msg::Plan> Transport::take_plans() {
+  std::vector<msg::Plan> out;
+  while (auto pl = plan_r_.take_one()) out.push_back(*pl);
+  return out;
+}
+
+void Transport::revision_input(std::uint32_t plan_id, std::int64_t input_ns) {
+  std::lock_guard<std::mutex> l(mu_);
+  if (revision_input_ns_.size() <= plan_id) revision_input_ns_.resize(plan_id + 1, kNever);
+  revision_input_ns_[plan_id] = input_ns;
+  for (std::size_t i = 0; i < n_; ++i)  // a switch reported before the input was noted
+    if (switches_[i].first == plan_id) note_switch_locked(agents_[i], plan_id, switches_[i].second);
+}
+
+void Transport::note_switch_locked(AgentSeen& a, std::uint32_t plan_id, std::int64_t switch_ns) {
+  if (switch_ns <= 0 || plan_id >= revision_input_ns_.size() || revision_input_ns_[plan_id] == kNever) return;
+  a.latency_max_ns = std::max(a.latency_max_ns, switch_ns - revision_input_ns_[plan_id]);
 }
 
 bool Transport::drain_states(std::chrono::milliseconds timeout) {

@@ -4,6 +4,7 @@
 // the sim node passes in which vehicles to send states to.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -13,6 +14,8 @@
 #include <mutex>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "kairos/core/state.hpp"
 #include "kairos/dds/dds.hpp"
@@ -49,7 +52,26 @@ class Transport {
 
   /// State k (measured) to every vehicle i with to[i] set; stamped with the
   /// write time (the round trip is measured against it).
-  void publish_states(std::uint64_t k, const std::vector<core::VehicleState>& measured, const std::vector<char>& to);
+  /// plan_id: the revision the agents compute step k with (lockstep re-planning; 0: any).
+  void publish_states(std::uint64_t k, const std::vector<core::VehicleState>& measured, const std::vector<char>& to,
+                      std::uint32_t plan_id = 0);
+  /// Makes the kairos/target writer (before start(): the planner's reader
+  /// matches it during the handshake, and every fix reaches it).
+  void enable_target();
+  /// The kairos/target writer has matched a reader (the planner's).
+  bool target_matched() const { return target_w_.matched_count() >= 1; }
+  /// The target's fix of step k on kairos/target (enable_target() first).
+  void publish_target(std::uint64_t k, double t_s, const Eigen::Vector3d& fix_w);
+  /// Plan samples that arrived since the last call (the sim's thread only, after start()).
+  std::vector<dds::msg::Plan> take_plans();
+  /// Waits at most timeout_ns for a Plan sample.
+  void wait_plans(std::int64_t timeout_ns) { plan_r_.wait_for_data(std::chrono::nanoseconds(std::max<std::int64_t>(timeout_ns, 100'000))); }
+  /// The sim wrote the planner's input for plan revision `plan_id` at input_ns:
+  /// an agent's AgentStatus reporting that revision adopted at plan_switch_ns
+  /// counts plan_switch_ns - input_ns towards its re-plan latency.
+  void revision_input(std::uint32_t plan_id, std::int64_t input_ns);
+  /// Vehicle i's worst re-plan latency so far [ns], 0: none (locked).
+  std::int64_t replan_latency_max_ns(std::size_t i) const { return agents_[i].latency_max_ns; }
   /// Waits (at most `timeout` in all) until every state written is acknowledged
   /// by every matched reader, so that a reader behind (a recorder) gets its
   /// repairs before the sim exits. False when the time ran out.
@@ -89,7 +111,9 @@ class Transport {
     /// From then on only that participant's command writer answers the
     /// vehicle's steps (slots_[i].agent) and only its status counts.
     dds::SampleInfo writer{};
+    std::int64_t latency_max_ns = 0;  // re-plan latency (revision_input)
   };
+  void note_switch_locked(AgentSeen& a, std::uint32_t plan_id, std::int64_t switch_ns);
 
   ShardSpec shard_;
   std::size_t n_total_;
@@ -106,6 +130,7 @@ class Transport {
   std::vector<dds::Reader<dds::msg::Command>> cmd_r_;
   dds::Reader<dds::msg::Plan> plan_r_;
   dds::Writer<dds::msg::SwarmState> swarm_w_;
+  dds::Writer<dds::msg::TargetFix> target_w_;
   dds::Reader<dds::msg::AgentStatus> status_r_;
 
   std::mutex mu_;
@@ -117,6 +142,8 @@ class Transport {
   std::uint64_t awaited_step_ = kNoStep;
   std::vector<char> awaiting_;  // vehicles whose answer to awaited_step_ is still to come
   std::size_t awaiting_left_ = 0;
+  std::vector<std::int64_t> revision_input_ns_;  // by plan_id, kNever: unknown
+  std::vector<std::pair<std::uint32_t, std::int64_t>> switches_;  // (plan_id, ns) by local index: the newest reported
 };
 
 }  // namespace kairos::sim_node

@@ -93,7 +93,7 @@ constexpr int kRepairDepth = 1000;
 QosSpec qos_spec(QosProfile q);
 
 // The message types that can be topics.
-enum class TopicType { VehicleState, Command, Plan, SwarmState, AgentStatus };
+enum class TopicType { VehicleState, Command, Plan, SwarmState, AgentStatus, TargetFix };
 // Registered type name, identical on both vendors: "kairos::msg::VehicleState", ...
 const char* type_name(TopicType t);
 // Short CLI names: state, command, plan, swarm, status.
@@ -106,6 +106,7 @@ template <> struct TopicTraits<msg::Command> { static constexpr TopicType type =
 template <> struct TopicTraits<msg::Plan> { static constexpr TopicType type = TopicType::Plan; };
 template <> struct TopicTraits<msg::SwarmState> { static constexpr TopicType type = TopicType::SwarmState; };
 template <> struct TopicTraits<msg::AgentStatus> { static constexpr TopicType type = TopicType::AgentStatus; };
+template <> struct TopicTraits<msg::TargetFix> { static constexpr TopicType type = TopicType::TargetFix; };
 
 // OMG DDS-Security 1.1 files of one participant (absolute paths; PEM and
 // S/MIME as `kairos security init` writes them). Empty identity_cert: plain

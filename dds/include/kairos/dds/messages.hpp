@@ -49,6 +49,10 @@ struct SwarmState {
   static constexpr std::size_t kChunk = std::tuple_size<decltype(vehicles)>::value;  // vehicles per chunk
 };
 
+struct TargetFix {
+  KAIROS_MSG_MEMBERS_TargetFix
+};
+
 struct AgentStatus {
   enum Phase : std::uint8_t { kStarting = 0, kWaitingPlan = 1, kFlying = 2, kDone = 3, kError = 4 };
   KAIROS_MSG_MEMBERS_AgentStatus

@@ -16,6 +16,7 @@ void fill(msg::Command& m, std::uint64_t index, std::uint32_t n_keys = 1);
 void fill(msg::Plan& m, std::uint64_t index, std::uint32_t n_keys = 1);
 void fill(msg::SwarmState& m, std::uint64_t index, std::uint32_t n_keys = 1);
 void fill(msg::AgentStatus& m, std::uint64_t index, std::uint32_t n_keys = 1);
+void fill(msg::TargetFix& m, std::uint64_t index, std::uint32_t n_keys = 1);
 
 template <class T> T make(std::uint64_t index, std::uint32_t n_keys = 1) {
   T m;
@@ -29,6 +30,7 @@ std::uint64_t index_of(const msg::Command& m);
 std::uint64_t index_of(const msg::Plan& m);
 std::uint64_t index_of(const msg::SwarmState& m);
 std::uint64_t index_of(const msg::AgentStatus& m);
+std::uint64_t index_of(const msg::TargetFix& m);
 
 // Empty when m equals make<T>(index_of(m), n_keys); else names the first differing field.
 std::string mismatch(const msg::VehicleState& m, std::uint32_t n_keys = 1);
@@ -36,5 +38,6 @@ std::string mismatch(const msg::Command& m, std::uint32_t n_keys = 1);
 std::string mismatch(const msg::Plan& m, std::uint32_t n_keys = 1);
 std::string mismatch(const msg::SwarmState& m, std::uint32_t n_keys = 1);
 std::string mismatch(const msg::AgentStatus& m, std::uint32_t n_keys = 1);
+std::string mismatch(const msg::TargetFix& m, std::uint32_t n_keys = 1);
 
 }  // namespace kairos::dds::pattern

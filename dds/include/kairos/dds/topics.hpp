@@ -33,6 +33,9 @@ inline const Topic<msg::Plan> kPlan{"kairos/plan", QosProfile::Plan};
 inline const Topic<msg::SwarmState> kSwarm{"kairos/swarm", QosProfile::Swarm};
 // agents -> sim, planner, launcher: phase, health, liveliness
 inline const Topic<msg::AgentStatus> kStatus{"kairos/status", QosProfile::Status};
+// sim -> planner: the catch target's noisy fixes, every one in order (the
+// planner folds each into its estimate, as the in-process run does)
+inline const Topic<msg::TargetFix> kTarget{"kairos/target", QosProfile::Stream};
 
 // Per-vehicle prefix "kairos/vehicle/<id>", so each agent's traffic stays O(1) in N.
 inline std::string vehicle_prefix(std::uint32_t id) { return "kairos/vehicle/" + std::to_string(id); }
@@ -53,6 +56,7 @@ void for_each_swarm_topic(F&& f) {
   f(kPlan);
   f(kSwarm);
   f(kStatus);
+  f(kTarget);
 }
 template <class F>
 void for_each_vehicle_topic(std::uint32_t id, F&& f) {

@@ -19,6 +19,7 @@ void to_cdr(const dds::msg::Command& m, std::vector<std::uint8_t>& out);
 void to_cdr(const dds::msg::Plan& m, std::vector<std::uint8_t>& out);
 void to_cdr(const dds::msg::SwarmState& m, std::vector<std::uint8_t>& out);
 void to_cdr(const dds::msg::AgentStatus& m, std::vector<std::uint8_t>& out);
+void to_cdr(const dds::msg::TargetFix& m, std::vector<std::uint8_t>& out);
 
 // The text of idl/kairos.idl, embedded at build time.
 std::string_view kairos_idl();
@@ -29,6 +30,7 @@ template <> inline constexpr std::string_view kSchemaName<dds::msg::Command> = "
 template <> inline constexpr std::string_view kSchemaName<dds::msg::Plan> = "kairos::msg::Plan";
 template <> inline constexpr std::string_view kSchemaName<dds::msg::SwarmState> = "kairos::msg::SwarmState";
 template <> inline constexpr std::string_view kSchemaName<dds::msg::AgentStatus> = "kairos::msg::AgentStatus";
+template <> inline constexpr std::string_view kSchemaName<dds::msg::TargetFix> = "kairos::msg::TargetFix";
 
 // Registers the omgidl schema of T with `w`.
 template <class T>

@@ -19,5 +19,6 @@ void from_cdr(const std::uint8_t* data, std::size_t size, dds::msg::Command& m);
 void from_cdr(const std::uint8_t* data, std::size_t size, dds::msg::Plan& m);
 void from_cdr(const std::uint8_t* data, std::size_t size, dds::msg::SwarmState& m);
 void from_cdr(const std::uint8_t* data, std::size_t size, dds::msg::AgentStatus& m);
+void from_cdr(const std::uint8_t* data, std::size_t size, dds::msg::TargetFix& m);
 
 }  // namespace kairos::mcap

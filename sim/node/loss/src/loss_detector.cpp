@@ -32,6 +32,12 @@ void LossDetector::liveliness(int alive_writers, std::int64_t last_loss_ns) {
 
 void LossDetector::done(std::size_t i) { done_[i] = 1; }
 
+void LossDetector::remove(std::size_t i) {
+  live_[i] = 0;
+  done_[i] = 1;
+  owed_since_[i] = kNever;
+}
+
 std::vector<Loss> LossDetector::evaluate(std::int64_t now_ns) {
   std::vector<Loss> out;
   int expected = 0;

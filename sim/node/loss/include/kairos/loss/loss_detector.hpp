@@ -59,6 +59,9 @@ class LossDetector {
   void liveliness(int alive_writers, std::int64_t last_loss_ns);
   /// Agent i reported it is done: its Status writer may go away at any time.
   void done(std::size_t i);
+  /// Vehicle i leaves the run by the scenario's script (a fault): not live,
+  /// owes nothing, and is never reported lost.
+  void remove(std::size_t i);
 
   /// The vehicles lost at now_ns (each returned once, deaths first), marked
   /// not live from here on.
