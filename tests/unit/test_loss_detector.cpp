@@ -234,3 +234,22 @@ TEST(LossDetector, RealtimeHungMeasuredFromTheLastAnswer) {
 }
 
 }  // namespace
+
+// A vehicle taken out by the scenario's script (faults:) while it owed an
+// answer: not live, owes nothing, and neither its silence nor its agent's
+// writer going away (liveliness one fewer) is ever reported as a loss.
+TEST(LossDetector, RemovedVehicleOwesNothingAndIsNeverLost) {
+  LossDetector d(3, policy());
+  d.liveliness(3, LossDetector::kNever);
+  lockstep_step(d, 0, 0, {0, 1});  // vehicle 2 owes step 0
+  d.remove(2);
+  EXPECT_FALSE(d.live(2));
+  EXPECT_FALSE(d.owes(2));
+  d.liveliness(2, 10 * kMs);  // its agent leaves
+  for (std::uint64_t k = 1; k < 400; ++k) {
+    lockstep_step(d, k, static_cast<std::int64_t>(k) * 10 * kMs, {0, 1});
+    EXPECT_FALSE(d.owes(2));
+    EXPECT_TRUE(d.evaluate(static_cast<std::int64_t>(k) * 10 * kMs + 5 * kMs).empty()) << "step " << k;
+  }
+  EXPECT_TRUE(d.live(0) && d.live(1));
+}

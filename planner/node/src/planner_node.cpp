@@ -346,7 +346,9 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
     v["ok"] = pass;
     vs.push_back(v);
     if (n <= 10 || i < 8) {
-      if (a.seen)
+      if (removed)
+        std::printf("  vehicle %zu: out of the team (not judged)\n", i);
+      else if (a.seen)
         std::printf("  vehicle %zu: e(t_b) = %.3f mm (%s%s)%s\n", i, a.error_m * 1e3,
                     exact ? "sample of the t_b step" : "nearest sample, step ", exact ? "" : std::to_string(a.step).c_str(),
                     pass ? "" : "  ABOVE LIMIT");

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "kairos/node/common.hpp"
@@ -68,7 +69,8 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop)
       rejected_logged_(n_, 0),
       foreign_logged_(n_, 0),
       loss_(n_),
-      replans_(o_.scenario.replans()) {
+      replans_(o_.scenario.replans()),
+      removed_(n_, 0) {
   if (!replans_) return;
   for (const scenario::Fault& f : scenario::faults_for(o_.scenario, o_.agents)) {
     const auto it = std::find(ids_.begin(), ids_.end(), f.vehicle);
@@ -114,6 +116,7 @@ bool SimNode::before_states(std::uint64_t k, const std::function<void()>& record
     world_->stop_motors(i);
     recorder_->remove(i);
     detector_.remove(i);
+    removed_[i] = 1;
     if (mirror_) mirror_->remove(ids_[i]);
     std::fprintf(stderr, "kairos-sim: [%.3f s] vehicle %u out at t = %.3f s (step %llu): scripted fault, motors stopped\n",
                  node::uptime_s(), ids_[i], world_->time_s(), static_cast<unsigned long long>(k));
@@ -159,6 +162,9 @@ bool SimNode::before_states(std::uint64_t k, const std::function<void()>& record
     transport_.wait_plans(std::min<std::int64_t>({next_resend - now, kMaxWaitNs, input_ns + step_timeout_ns_ - now}));
   }
   stamp_plan_ = expected;
+  if (std::getenv("KAIROS_SIM_DEBUG"))
+    std::fprintf(stderr, "kairos-sim: [%.3f s] revision %u of step %llu in after %.3f ms\n", node::uptime_s(), expected,
+                 static_cast<unsigned long long>(k), 1e-6 * static_cast<double>(dds::monotonic_ns() - input_ns));
   return true;
 }
 
@@ -216,7 +222,7 @@ void SimNode::collect_locked(std::uint64_t k) {
     }
     if (!detector_.live(i) || !sl.has || (!hold && sl.cmd.step != k)) {
       commands_[i] = core::Command{};  // lost (motors stopped), nothing yet, or interrupted
-      ++loss_[i].missing;
+      if (!removed_[i]) ++loss_[i].missing;  // a vehicle out by the script owes nothing
       continue;
     }
     if (sl.cmd.step != last_used_[i]) {
@@ -240,7 +246,7 @@ void SimNode::collect_playout_locked(std::uint64_t k, std::size_t i, const Comma
   const std::uint64_t d = o_.playout_steps;
   commands_[i] = core::Command{};
   if (!detector_.live(i)) {
-    ++loss_[i].missing;
+    if (!removed_[i]) ++loss_[i].missing;
     return;
   }
   if (k < d) return;

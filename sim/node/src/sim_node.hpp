@@ -124,6 +124,7 @@ class SimNode {
   // Re-planning.
   bool replans_ = false;
   std::vector<std::pair<std::uint64_t, std::size_t>> faults_;  // (step, local index)
+  std::vector<char> removed_;                   // out by a scripted fault (not lost, owes no command)
   std::optional<plan::CatchReplanner> mirror_;  // lockstep: which steps a revision is due at and its plan_id
   std::vector<std::uint32_t> flown_plan_;       // newest plan_id handed to the recorder
   std::uint32_t stamp_plan_ = 0;                // the plan_id states are stamped with
