@@ -136,14 +136,15 @@ void AgentNode::drain_states() {
   std::lock_guard<std::mutex> l(mu_);
   if (closed_) return;  // run() has left the loop: the main thread owns the node again
   handle(*newest);
-  if (done_) done_cv_.notify_one();
+  if (done_ || waiting_) done_cv_.notify_one();
 }
+
+std::uint32_t AgentNode::held_plan_id() const { return pending_ ? pending_->plan_id : pilot_->plan_id(); }
 
 void AgentNode::drain_plans() {
   while (auto pl = plan_r_.take_one()) {
     if (pl->vehicle_id != o_.id) continue;
-    const std::uint32_t held = pending_ ? pending_->plan_id : pilot_->plan_id();
-    if (pl->plan_id <= held) continue;  // older than, or the same as, what we have
+    if (pl->plan_id <= held_plan_id()) continue;  // older than, or the same as, what we have
     try {
       pending_ = wire::from_msg(*pl);
     } catch (const wire::WireError& e) {
@@ -197,6 +198,18 @@ void AgentNode::handle(const msg::VehicleState& s) {
     hung_ = true;
     return;
   }
+  drain_plans();
+  if (s.plan_id > held_plan_id()) {
+    // Lockstep re-planning: the sim stamped this step with a revision not
+    // held yet. It sent the state only once it held that revision itself, so
+    // the Plan sample is on its way: park the state; run() answers it when the
+    // revision is in (waiting here would block the receive thread that
+    // delivers the plan).
+    if (!waiting_) waiting_since_ns_ = dds::monotonic_ns();
+    waiting_ = s;
+    return;
+  }
+  waiting_.reset();
   // Time from the step index, exactly as the in-process run: t = k * dt; with
   // a playout delay D the command is for step k + D, from the state predicted there.
   const double t = static_cast<double>(s.step + o_.playout_steps) * o_.dt_s;
@@ -205,7 +218,6 @@ void AgentNode::handle(const msg::VehicleState& s) {
       (!has_last_ || s.step == last_step_ + 1) ? o_.dt_s : static_cast<double>(s.step - last_step_) * o_.dt_s;
   const core::VehicleState measured = wire::from_msg(s);
   const core::VehicleState given = predictor_ ? predictor_->predict(s.step, measured) : measured;
-  drain_plans();
   adopt_due_plan(t, given);
   core::Command c = pilot_->update(t, dt_used, given);
   if (predictor_) predictor_->sent(s.step, c);
@@ -244,6 +256,35 @@ int AgentNode::wait_matched() {
   }
 }
 
+// A state parked by handle() for a revision not yet held: waits on the plan
+// reader (without mu_), takes the revision and answers the state. Lock order:
+// the vendor's state-reader lock (callback) > mu_ > the plan reader and the
+// command writer, so taking plans and writing under mu_ here cannot
+// deadlock (the plan reader has no callback). Bounded by the idle timeout.
+// Returns -1 while flying, else the exit code.
+int AgentNode::answer_waiting(std::unique_lock<std::mutex>& l) {
+  l.unlock();
+  plan_r_.wait_for_data(5ms);
+  l.lock();
+  if (!waiting_) return -1;  // answered meanwhile, by a later state's handle()
+  drain_plans();
+  if (held_plan_id() >= waiting_->plan_id) {
+    const msg::VehicleState s = *waiting_;
+    waiting_.reset();
+    handle(s);
+    return -1;
+  }
+  if (stop_.load()) return node::kExitInterrupted;
+  if (static_cast<double>(dds::monotonic_ns() - waiting_since_ns_) * 1e-9 > o_.idle_timeout_s) {
+    std::fprintf(stderr,
+                 "kairos-agent: vehicle %u: the sim's state asks for plan revision %u but only %u arrived within %.0f s "
+                 "(is kairos-planner still running on domain %d?)\n",
+                 o_.id, waiting_->plan_id, held_plan_id(), o_.idle_timeout_s, o_.domain);
+    return node::kExitMiddleware;
+  }
+  return -1;
+}
+
 void AgentNode::close_flight() {
   {
     std::lock_guard<std::mutex> l(mu_);
@@ -278,6 +319,13 @@ int AgentNode::run() {
     l.unlock();
     keep_alive();
     l.lock();
+    if (waiting_) {
+      if (const int wrc = answer_waiting(l); wrc >= 0) {
+        rc = wrc;
+        break;
+      }
+      continue;
+    }
     if (stop_.load()) {
       rc = node::kExitInterrupted;
       break;
@@ -302,7 +350,7 @@ int AgentNode::run() {
       write_status(st);
       l.lock();
     }
-    done_cv_.wait_for(l, kPollPeriod, [this] { return done_ || stop_.load(); });
+    done_cv_.wait_for(l, kPollPeriod, [this] { return done_ || waiting_ || stop_.load(); });
   }
   l.unlock();
   close_flight();

@@ -48,10 +48,14 @@ struct AgentOptions {
 // on the state reader's callback (the middleware's receive thread: the
 // controller and one write, short as dds.hpp asks), while the main thread
 // keeps the liveliness, the status and the timeouts. The state of the flight
-// (pilot, last step, flags) is guarded by mu_; the main thread never calls
-// DDS while holding it (a vendor may hold the reader's lock while it runs the
-// callback, which then waits for mu_).
+// (pilot, last step, flags) is guarded by mu_. Lock order: the vendor's
+// state-reader lock (held while it runs the callback) > mu_ > the plan
+// reader and the command writer; so the main thread, under mu_, only takes
+// plans and writes a command (answer_waiting), never touches the state reader.
 // Plan revisions are taken with each state, before the step's command: a
+// state stamped with a plan_id above the one held is parked until that
+// revision arrives (lockstep re-planning, so every agent switches at the same
+// step; the main thread answers it, bounded by the idle timeout); a
 // Plan sample for this vehicle with a plan_id above the one flown is held and
 // adopted (agent::Pilot::replan) at the first step whose t is at or after its
 // first phase's t_start_s (the planner's "from now"; a plan that arrives later
@@ -74,6 +78,8 @@ class AgentNode {
   void close_flight();                           // no more answers from the callback (closed_, callback removed)
   void drain_plans();                            // takes every plan sample, keeps the newest revision for us
   void adopt_due_plan(double t, const core::VehicleState& measured);  // replan() once the revision is due
+  std::uint32_t held_plan_id() const;     // the newest revision held (pending, else flown)
+  int answer_waiting(std::unique_lock<std::mutex>& l);  // the parked state, once its revision is in (-1: flying)
   void handle(const dds::msg::VehicleState& s);  // one state -> one command
   int wait_plan();                               // -1 on success, else exit code
   int wait_matched();                            // -1 once the sim's endpoints match, else exit code
@@ -102,6 +108,8 @@ class AgentNode {
   bool hung_ = false;
   bool done_ = false;  // the last step is answered
   bool first_state_ = false;
+  std::optional<dds::msg::VehicleState> waiting_;  // a state parked for its revision (lockstep re-planning)
+  std::int64_t waiting_since_ns_ = 0;
   std::int64_t last_state_ns_ = 0;
 };
 
