@@ -82,15 +82,16 @@ bool have_multicast_interface() {
 }
 
 // Number of participant ids per unicast initial peer: KAIROS_FASTDDS_PEER_RANGE,
-// else 16 when multicast works, else every id whose ports fit (<= 120).
-std::uint32_t peer_range(const fd::DomainParticipantQos& q, int domain_id) {
+// else 16 when SPDP multicast is used (it works and the participant is not
+// secure), else every id whose ports fit (<= 120).
+std::uint32_t peer_range(const fd::DomainParticipantQos& q, int domain_id, bool secure) {
   const auto& p = q.wire_protocol().port;
   const std::int64_t base = std::int64_t{p.portBase} + std::int64_t{p.domainIDGain} * domain_id +
                             std::max(p.offsetd1, p.offsetd3);
   const std::int64_t gain = std::max<std::int64_t>(1, p.participantIDGain);
   std::int64_t n = (65535 - base) / gain + 1;
   n = std::clamp<std::int64_t>(n, 1, 120);
-  std::int64_t want = have_multicast_interface() ? 16 : 120;
+  std::int64_t want = (!secure && have_multicast_interface()) ? 16 : 120;
   if (const char* r = env("KAIROS_FASTDDS_PEER_RANGE")) {
     char* end = nullptr;
     const long v = std::strtol(r, &end, 10);
@@ -144,7 +145,8 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
   // --- transports ---
   const bool xml_transport = !(q.transport().user_transports == lib.transport().user_transports &&
                                q.transport().use_builtin_transports == lib.transport().use_builtin_transports);
-  const std::uint32_t range = peer_range(q, domain_id);
+  const bool secure = options.security.enabled();
+  const std::uint32_t range = peer_range(q, domain_id, secure);
   if (!xml_transport && !env_true("KAIROS_FASTDDS_SHM")) {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->maxInitialPeersRange = range;
@@ -166,6 +168,23 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
   // Peers from an XML profile or KAIROS_FASTDDS_PEERS mean hosts that
   // multicast may not reach (other subnets).
   const bool user_peers = !(b.initialPeersList == lb.initialPeersList) || env("KAIROS_FASTDDS_PEERS") != nullptr;
+  // Secure: every metatraffic datagram (SPDP, SEDP, the authentication
+  // handshakes) on the one unicast socket, no multicast listener. Fast DDS 2.9
+  // runs SecurityManager::discovered_participant on whichever receive thread
+  // got the SPDP (multicast or unicast), and its match_builtin_endpoints fills
+  // one shared temporary proxy without a lock: two participants discovered at
+  // once on the two threads can leave one's handshake reader unmatched, so
+  // its handshake never completes (bench/FINDINGS.md "Fast DDS secure start";
+  // docs/security.md). One socket means one thread and no race. Other hosts
+  // are then reached only through KAIROS_FASTDDS_PEERS.
+  const bool unicast_metatraffic = secure && b.metatrafficUnicastLocatorList == lb.metatrafficUnicastLocatorList &&
+                                   b.metatrafficMulticastLocatorList == lb.metatrafficMulticastLocatorList;
+  if (unicast_metatraffic) {
+    Locator_t any;  // 0.0.0.0, port 0: every interface, the participant's metatraffic unicast port
+    any.kind = LOCATOR_KIND_UDPv4;
+    any.port = 0;
+    b.metatrafficUnicastLocatorList.push_back(any);
+  }
   if (b.initialPeersList == lb.initialPeersList) {
     // Multicast as by default, plus unicast localhost (and user peers): a peer
     // that does not listen to multicast is reached by the first announcements.
@@ -174,12 +193,14 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
     add_peer(b.initialPeersList, "127.0.0.1");
     // The multicast peer needs its port set explicitly (SPDP multicast port of the
     // domain): with port 0 Fast DDS would expand it like a unicast peer.
-    const auto& port = q.wire_protocol().port;
-    Locator_t mc;
-    mc.kind = LOCATOR_KIND_UDPv4;
-    mc.port = port.getMulticastPort(static_cast<std::uint32_t>(domain_id));
-    IPLocator::setIPv4(mc, 239, 255, 0, 1);
-    b.initialPeersList.push_back(mc);
+    if (!unicast_metatraffic) {
+      const auto& port = q.wire_protocol().port;
+      Locator_t mc;
+      mc.kind = LOCATOR_KIND_UDPv4;
+      mc.port = port.getMulticastPort(static_cast<std::uint32_t>(domain_id));
+      IPLocator::setIPv4(mc, 239, 255, 0, 1);
+      b.initialPeersList.push_back(mc);
+    }
     if (const char* peers = env("KAIROS_FASTDDS_PEERS")) {
       std::stringstream ss(peers);
       std::string item;
@@ -194,11 +215,15 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
   }
   if (d.leaseDuration == ld.leaseDuration && d.leaseDuration_announcementperiod == ld.leaseDuration_announcementperiod) {
     // Default 20 s / 3 s: a killed peer would linger 20 s and a peer missing the
-    // initial burst would wait up to 3 s.
-    d.leaseDuration = ms(5000);
+    // initial burst would wait up to 3 s. Secure: the 20 s lease stays. Fast DDS
+    // 2.9 cannot re-authenticate a peer whose lease expired on one side only
+    // (the other side, still authenticated, ignores the new handshake), and a
+    // removal during the handshakes can deadlock its event thread; on a starved
+    // host 5 s of silence happened during the secure start.
+    d.leaseDuration = ms(secure ? 20000 : 5000);
     d.leaseDuration_announcementperiod = ms(1000);
   }
-  if (b.avoid_builtin_multicast == lb.avoid_builtin_multicast && !user_peers) {
+  if (b.avoid_builtin_multicast == lb.avoid_builtin_multicast && !user_peers && !unicast_metatraffic) {
     // Builtin traffic (SEDP, SPDP replies) goes out once by multicast instead of once per remote
     // participant by unicast: with N participants on a host that is N-1 times
     // fewer datagrams. Not with peers: a remote host behind a router advertises
@@ -211,7 +236,7 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
     d.initial_announcements.count = 10;
     d.initial_announcements.period = ms(100);
   }
-  if (options.security.enabled()) set_security(q, options.security);
+  if (secure) set_security(q, options.security);
   return q;
 }
 
