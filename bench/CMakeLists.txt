@@ -39,6 +39,11 @@ if(TARGET kairos_fastdds_types AND TARGET fastrtps)
   target_link_libraries(kairos-bench-raw-fastdds PRIVATE kairos_fastdds_types fastrtps fastcdr Threads::Threads)
   target_compile_options(kairos-bench-raw-fastdds PRIVATE -w)  # Fast DDS headers
   add_dependencies(kairos-bench kairos-bench-raw-fastdds)
+  # The secure start of N Fast DDS participants with the vendor alone
+  # (bench/secure_start.sh; bench/FINDINGS.md "Fast DDS secure start").
+  add_executable(kairos-bench-secure-start-fastdds raw/secure_start_fastdds.cpp)
+  target_link_libraries(kairos-bench-secure-start-fastdds PRIVATE fastrtps fastcdr Threads::Threads)
+  target_compile_options(kairos-bench-secure-start-fastdds PRIVATE -w)  # Fast DDS headers
 endif()
 
 # Trajectory-row formatting: snprintf("%.9g") vs std::to_chars (bench/FINDINGS.md F1).
