@@ -12,6 +12,7 @@ N=${1:?usage: secure_start.sh N DOMAIN [OPTIONS]}; D=${2:?usage: secure_start.sh
 BIN=${BIN:-$(dirname "$0")/../build/bin}
 OUT=${OUT:-$(mktemp -d /tmp/secure-start.XXXXXX)}
 PKI=${PKI:-$OUT/pki}
+mkdir -p "$OUT" || exit 3
 [ -d "$PKI" ] || "$BIN/kairos" security init "$PKI" --agents $((N > 2 ? N - 2 : 1)) > /dev/null || exit 3
 ids=(sim planner); for ((i = 0; i < N - 2; i++)); do ids+=("agent-$i"); done
 pids=()
@@ -23,4 +24,5 @@ done
 for p in "${pids[@]}"; do wait "$p"; done
 grep -h "^secure-start" "$OUT"/*.log | grep -v " end "
 echo "logs in $OUT"
-! grep -q "TIMEOUT" "$OUT"/*.log
+done=$(grep -h "^secure-start" "$OUT"/*.log | grep -v " end " | grep -vc TIMEOUT)
+[ "$done" -eq "$N" ]

@@ -11,8 +11,10 @@
 // were authorized and discovered, 4 on timeout (with the counts), 2 when the
 // participant cannot be created.
 //
-// Options mirror what the kairos backend sets (dds/fastdds/src/fastdds_qos.cpp)
-// so each setting can be varied on its own:
+// The defaults are the plain kairos discovery (SPDP by multicast and the
+// localhost peers, dds/fastdds/src/fastdds_qos.cpp), which secure participants
+// used before; --unicast-only is what a secure kairos participant uses now.
+// Each setting can be varied on its own:
 //   --lease-ms/--announce-ms  SPDP lease duration and announcement period
 //   --initial N/--initial-ms  SPDP initial announcements
 //   --no-builtin-multicast    avoid_builtin_multicast = true
