@@ -86,8 +86,15 @@ void AgentNode::publish_status(std::uint8_t phase, const std::string& note) { wr
 void AgentNode::keep_alive() {
   const std::int64_t now = dds::monotonic_ns();
   if (now - last_assert_ns_.load() < std::chrono::nanoseconds(dds::kStatusAssertPeriod).count()) return;
-  last_assert_ns_.store(now);
-  status_w_.assert_liveliness();
+  if (status_w_.assert_liveliness()) {
+    last_assert_ns_.store(now);
+    return;
+  }
+  // Refused by the vendor: retried at the next call (kPollPeriod at most);
+  // if it keeps failing, the sim's lease names this agent lost, as for a hang.
+  if (!liveliness_refused_)
+    std::fprintf(stderr, "kairos-agent: vehicle %u: the middleware refused a liveliness assertion; retrying\n", o_.id);
+  liveliness_refused_ = true;
 }
 
 int AgentNode::wait_plan() {

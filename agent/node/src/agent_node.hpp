@@ -110,6 +110,7 @@ class AgentNode {
   bool first_state_ = false;
   std::optional<dds::msg::VehicleState> waiting_;  // a state parked for its revision (lockstep re-planning)
   std::int64_t waiting_since_ns_ = 0;
+  bool liveliness_refused_ = false;  // keep_alive() reported a refused assertion (main thread only)
   std::int64_t last_state_ns_ = 0;
 };
 

@@ -262,10 +262,7 @@ class CycloneWriter final : public backend::WriterImpl {
   bool wait_for_acks(std::chrono::nanoseconds timeout) override {
     return dds_wait_for_acks(wr_.h, to_dds(timeout)) == DDS_RETCODE_OK;
   }
-  void assert_liveliness() override {
-    const dds_return_t rc = dds_assert_liveliness(wr_.h);
-    if (rc != DDS_RETCODE_OK) fail("dds_assert_liveliness on topic '" + topic_name_ + "'", rc);
-  }
+  bool assert_liveliness() override { return dds_assert_liveliness(wr_.h) == DDS_RETCODE_OK; }
 
  private:
   const TypeOps& ops_;

@@ -196,10 +196,7 @@ class FastWriter final : public backend::WriterImpl {
       if (std::chrono::steady_clock::now() >= deadline) return false;
     }
   }
-  void assert_liveliness() override {
-    if (writer_->assert_liveliness() != ReturnCode_t::RETCODE_OK)
-      throw Error("fastdds: assert_liveliness failed on topic '" + topic_name_ + "'");
-  }
+  bool assert_liveliness() override { return writer_->assert_liveliness() == ReturnCode_t::RETCODE_OK; }
 
  private:
   std::shared_ptr<Core> core_;

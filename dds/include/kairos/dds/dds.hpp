@@ -171,8 +171,11 @@ class WriterImpl {
   // Blocks until every matched reliable reader acknowledged all samples
   // written so far; false on timeout.
   virtual bool wait_for_acks(std::chrono::nanoseconds timeout) = 0;
-  // Asserts this writer's liveliness; for the MANUAL_BY_TOPIC profile (Status) only.
-  virtual void assert_liveliness() = 0;
+  // Asserts this writer's liveliness; for the MANUAL_BY_TOPIC profile (Status)
+  // only. False when the vendor refused the assertion (Fast DDS 2.9 does so at
+  // times on a loaded host, bench/FINDINGS.md): the caller retries at its next
+  // period; a lapse is then judged by the readers' lease, as for any silence.
+  virtual bool assert_liveliness() = 0;
 };
 
 class ReaderImpl {
@@ -207,7 +210,7 @@ class Writer {
     return wait_until([&] { return impl_->matched_count() >= n; }, timeout);
   }
   bool wait_for_acks(std::chrono::nanoseconds timeout) { return impl_->wait_for_acks(timeout); }
-  void assert_liveliness() { impl_->assert_liveliness(); }
+  bool assert_liveliness() { return impl_->assert_liveliness(); }
   explicit operator bool() const { return impl_ != nullptr; }
 
  private:
