@@ -71,7 +71,7 @@ if(KAIROS_BUILD_TESTS)
 endif()
 
 # Every component; a missing one is a configure error, never a smaller build.
-foreach(dir core sim/dynamics sim/world sim/record agent/control agent/pilot planner/plan scenario dds wire mcap security node/common sim/node agent/node planner/node record/node record/bridge launch net fuzz)
+foreach(dir core sim/dynamics sim/world sim/record agent/control agent/pilot planner/plan scenario dds wire mcap security node/common sim/node agent/node planner/node record/common record/node record/bridge launch net fuzz)
   add_subdirectory(${dir})
 endforeach()
 include(cmake/KairosInstall.cmake)

@@ -8,7 +8,7 @@ add_library(kairos_foxglove_bridge STATIC src/foxglove_server.cpp src/bridge.cpp
 target_include_directories(kairos_foxglove_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(kairos_foxglove_bridge
   PUBLIC kairos_dds kairos_node_common
-  PRIVATE kairos_mcap Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE kairos_passive_readers kairos_mcap Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 kairos_warnings(kairos_foxglove_bridge)
 
 add_executable(kairos-foxglove src/main.cpp)

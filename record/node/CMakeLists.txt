@@ -2,7 +2,7 @@
 # domain into an MCAP file (kairos_mcap), as the samples arrive.
 add_library(kairos_record_node STATIC src/recorder_node.cpp)
 target_include_directories(kairos_record_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(kairos_record_node PUBLIC kairos_mcap kairos_node_common kairos_dds)
+target_link_libraries(kairos_record_node PUBLIC kairos_mcap kairos_node_common kairos_dds PRIVATE kairos_passive_readers)
 kairos_warnings(kairos_record_node)
 
 add_executable(kairos-record src/main.cpp)

@@ -14,16 +14,15 @@
 #include <variant>
 #include <vector>
 
-#include "kairos/dds/topics.hpp"
 #include "kairos/mcap/foxglove_view.hpp"
 #include "kairos/mcap/kairos_cdr.hpp"
 #include "kairos/node/exit_codes.hpp"
+#include "kairos/passive/subscriptions.hpp"
 
 namespace kairos::bridge {
 namespace {
 
 namespace msg = dds::msg;
-namespace topics = dds::topics;
 using Clock = std::chrono::steady_clock;
 
 constexpr std::chrono::milliseconds kBatchPeriod{20};
@@ -60,54 +59,8 @@ class Inbox {
   std::vector<Pending> q_;
 };
 
-struct SubBase {
-  virtual ~SubBase() = default;
-  virtual void detach() = 0;
-};
-
-template <class T>
-struct Sub final : SubBase {
-  Sub(std::string t, Inbox& in) : topic(std::move(t)), inbox(in) {}
-  void take_all() {
-    while (auto s = reader.take_one()) inbox.push(&topic, *s);
-  }
-  void detach() override { reader.on_data({}); }
-  std::string topic;  // stable address: the inbox points at it
-  Inbox& inbox;
-  dds::Reader<T> reader;
-};
-
-// The readers of every kairos topic (dds/topics.hpp), each with its topic's QoS.
-class Subscriptions {
- public:
-  Subscriptions(dds::Participant& p, Inbox& in) : p_(p), in_(in) {
-    topics::for_each_swarm_topic([this](const auto& t) { add(t); });
-  }
-  ~Subscriptions() {
-    for (auto& s : subs_) s->detach();
-  }
-  void add_vehicles_below(std::uint32_t n) {
-    for (; vehicles_ < n; ++vehicles_) topics::for_each_vehicle_topic(vehicles_, [this](const auto& t) { add(t); });
-  }
-  std::uint32_t vehicles() const { return vehicles_; }
-  std::size_t count() const { return subs_.size(); }
-
- private:
-  template <class T>
-  void add(const dds::Topic<T>& t) {
-    auto s = std::make_unique<Sub<T>>(t.name, in_);
-    s->reader = t.reader(p_);
-    Sub<T>* raw = s.get();
-    s->reader.on_data([raw] { raw->take_all(); });
-    subs_.push_back(std::move(s));
-    raw->take_all();  // what arrived before the callback was set (transient-local history)
-  }
-
-  dds::Participant& p_;
-  Inbox& in_;
-  std::vector<std::unique_ptr<SubBase>> subs_;
-  std::uint32_t vehicles_ = 0;
-};
+// The readers of every kairos topic, each with its topic's own QoS (bridge.hpp).
+using Subscriptions = passive::Subscriptions<Inbox>;
 
 // The live connection as an MCAP-like sink, so the channels of a recording
 // (the kairos topics, and FoxgloveView's) are advertised unchanged. Messages

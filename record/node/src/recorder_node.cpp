@@ -14,21 +14,16 @@
 #include <variant>
 #include <vector>
 
-#include "kairos/dds/topics.hpp"
 #include "kairos/mcap/foxglove_view.hpp"
 #include "kairos/mcap/kairos_recording.hpp"
 #include "kairos/node/exit_codes.hpp"
+#include "kairos/passive/subscriptions.hpp"
 
 namespace kairos::record_node {
 namespace {
 
 namespace msg = dds::msg;
-namespace topics = dds::topics;
 using Clock = std::chrono::steady_clock;
-
-// Every kairos topic (dds/topics.hpp); the recorder is generic in the message type.
-using topics::for_each_swarm_topic;
-using topics::for_each_vehicle_topic;
 
 // The topic's own QoS, except keep-all for the keep-last-1 reliable vehicle
 // topics (see recorder_node.hpp): the same reliability and durability, so it
@@ -45,7 +40,16 @@ std::uint64_t realtime_ns() {
 
 std::uint64_t seconds_to_ns(double s) { return s > 0 ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0; }
 
-using Sample = std::variant<msg::VehicleState, msg::Command, msg::Plan, msg::SwarmState, msg::AgentStatus>;
+// The large, rare messages (a SwarmState chunk is 3.6 kB, a Plan 0.7 kB) on
+// the heap, so that queuing a 1 kHz state or command copies ~0.2 kB, not 3.6.
+using Sample = std::variant<msg::VehicleState, msg::Command, msg::AgentStatus, std::unique_ptr<const msg::Plan>,
+                            std::unique_ptr<const msg::SwarmState>>;
+template <class T> Sample to_sample(const T& m) { return m; }
+Sample to_sample(const msg::Plan& m) { return std::make_unique<const msg::Plan>(m); }
+Sample to_sample(const msg::SwarmState& m) { return std::make_unique<const msg::SwarmState>(m); }
+template <class T> const T& message(const T& m) { return m; }
+template <class T> const T& message(const std::unique_ptr<const T>& m) { return *m; }
+
 struct Pending {
   Sample m;
   const std::string* topic;
@@ -59,7 +63,7 @@ struct Pending {
 // (the writer has fallen seconds behind): then a push waits, at most
 // kFullWait, for the writer to empty it; the DDS readers meanwhile hold what
 // arrives and the reliable writers repair what their sockets dropped. That
-// bounds the memory (kMaxQueued * sizeof(Pending), ~100 MB) unless the writer
+// bounds the memory (kMaxQueued * sizeof(Pending), ~5 MB, and the boxed samples) unless the writer
 // stalls longer than kFullWait; such pushes are counted and reported.
 // The receive time is read under the lock, so the queue is in log-time order.
 constexpr std::chrono::milliseconds kBatchPeriod{20};
@@ -72,7 +76,7 @@ class Inbox {
     std::unique_lock<std::mutex> lk(mu_);
     if (q_.size() >= kMaxQueued && !room_.wait_for(lk, kFullWait, [this] { return q_.size() < kMaxQueued; }))
       ++over_;
-    q_.push_back(Pending{m, topic, realtime_ns()});
+    q_.push_back(Pending{to_sample(m), topic, realtime_ns()});
   }
   // Moves every queued sample into `out` (cleared first).
   void take(std::vector<Pending>& out) {
@@ -96,56 +100,7 @@ class Inbox {
   std::uint64_t over_ = 0;
 };
 
-struct SubBase {
-  virtual ~SubBase() = default;
-  virtual void take_all() = 0;
-  virtual void detach() = 0;
-};
-
-template <class T>
-struct Sub final : SubBase {
-  Sub(std::string t, Inbox& in) : topic(std::move(t)), inbox(in) {}
-  void take_all() override {
-    while (auto s = reader.take_one()) inbox.push(&topic, *s);
-  }
-  void detach() override { reader.on_data({}); }
-  std::string topic;  // stable address: the queue points at it
-  Inbox& inbox;
-  dds::Reader<T> reader;
-};
-
-class Subscriptions {
- public:
-  Subscriptions(dds::Participant& p, Inbox& in) : p_(p), in_(in) {}
-  ~Subscriptions() { detach(); }
-
-  template <class T>
-  void add(const dds::Topic<T>& t) {
-    auto s = std::make_unique<Sub<T>>(t.name, in_);
-    s->reader = p_.create_reader<T>(t.name, recording_qos(t.qos));
-    Sub<T>* raw = s.get();
-    s->reader.on_data([raw] { raw->take_all(); });
-    subs_.push_back(std::move(s));
-    raw->take_all();  // what arrived before the callback was set (transient-local history)
-  }
-  void add_vehicles_below(std::uint32_t n) {
-    for (; vehicles_ < n; ++vehicles_) for_each_vehicle_topic(vehicles_, [this](const auto& t) { add(t); });
-  }
-  std::uint32_t vehicles() const { return vehicles_; }
-  std::size_t count() const { return subs_.size(); }
-  void detach() {
-    for (auto& s : subs_) s->detach();
-  }
-  void take_all() {
-    for (auto& s : subs_) s->take_all();
-  }
-
- private:
-  dds::Participant& p_;
-  Inbox& in_;
-  std::vector<std::unique_ptr<SubBase>> subs_;
-  std::uint32_t vehicles_ = 0;
-};
+using Subscriptions = passive::Subscriptions<Inbox>;
 
 // Writes samples with their publish time, feeds the Foxglove view and
 // learns what the samples say about the run (swarm size, step length).
@@ -159,7 +114,8 @@ class Writer {
     }
   }
   void write(const Pending& p) {
-    std::visit([&](const auto& m) {
+    std::visit([&](const auto& s) {
+      const auto& m = message(s);
       rec_.write(*p.topic, m, p.log_ns, publish_ns(m, p.log_ns));
       if (view_) {
         feed(m);
@@ -208,10 +164,11 @@ int run(const RecorderOptions& o, const std::atomic<bool>& stop) {
   mcap::KairosRecording rec(o.out, wo);  // first: a bad --out fails before DDS starts
   Writer writer(rec, o.viz_rate_hz);
 
-  auto participant = dds::make_participant(o.vendor, o.domain, {"kairos-record"});
+  dds::ParticipantOptions po;
+  po.name = "kairos-record";
+  auto participant = dds::make_participant(o.vendor, o.domain, po);
   Inbox inbox;
-  Subscriptions subs(*participant, inbox);
-  for_each_swarm_topic([&](const auto& t) { subs.add(t); });
+  Subscriptions subs(*participant, inbox, recording_qos);
   subs.add_vehicles_below(o.vehicles);
   std::fprintf(stderr, "kairos-record: recording domain %d (%s), %zu topics (vehicles 0..%u), into %s\n", o.domain,
                dds::to_string(o.vendor), subs.count(), subs.vehicles() - 1, o.out.c_str());
