@@ -4,10 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <thread>
 
 #include "kairos/node/common.hpp"
 #include "kairos/wire/wire.hpp"
+#include "ack_pacer.hpp"
 
 namespace kairos::sim_node {
 
@@ -26,15 +28,6 @@ namespace {
 constexpr std::int64_t kDeathGraceNs = 300'000'000;
 constexpr std::int64_t kResendNs = 100'000'000;  // lockstep: re-send an unanswered state after this
 constexpr std::int64_t kMaxWaitNs = 20'000'000;  // every wait re-checks stop and the losses this often
-// Lockstep, when a state topic has a reader besides the agent (kairos-record):
-// every kAckEvery steps the sim waits (at most kAckWait) until every state
-// written so far is acknowledged by every reader, so a reader slower than the
-// run stays within the writers' history of dds::kRepairDepth samples and misses
-// none. Not without such a reader: acknowledgements come with the writer's
-// heartbeats, so each wait costs up to a heartbeat period even when all keep up.
-// kAckWait stays well below kDeathGraceNs: the agents are silent while the sim waits.
-constexpr std::uint64_t kAckEvery = dds::kRepairDepth / 4;
-constexpr auto kAckWait = 100ms;
 // Playout, real time: a held command older than its playout step by more than
 // this gives thrust only (collect_playout_locked). Loaded-host runs at rate 2
 // see ages beyond the playout of at most 13-31 steps, outages 100+ steps.
@@ -199,6 +192,8 @@ record::ExitReason SimNode::run_lockstep() {
   detector_.request(0, request_ns_);
   publish_states(0, detector_.live_flags());
   std::vector<char> owing(n_, 0);
+  // Only with a reader besides the agents on the state topics (kairos-record): ack_pacer.hpp.
+  std::optional<AckPacer> pacer;
   for (std::uint64_t k = 0; k <= steps_; ++k) {
     if (stop_.load()) return record::ExitReason::kInterrupted;
     std::int64_t next_resend = request_ns_ + kResendNs;
@@ -228,8 +223,13 @@ record::ExitReason SimNode::run_lockstep() {
     collect_locked(k);
     l.unlock();
     advance(k);
-    if ((k + 1) % kAckEvery == 0 && transport_.states_shared()) transport_.drain_states(kAckWait);
+    if (!pacer && (k + 1) % AckPacer::kCheckEvery == 0 && transport_.states_shared())
+      pacer.emplace([this](std::chrono::milliseconds t) { return transport_.drain_states(t); });
+    if (pacer && k < steps_) pacer->wrote(k + 1);
   }
+  if (pacer && pacer->waits() > 0)
+    std::fprintf(stderr, "kairos-sim: [%.3f s] paced to a state reader behind (a recorder): %llu waits, %.3f s in all\n",
+                 node::uptime_s(), static_cast<unsigned long long>(pacer->waits()), pacer->waited_s());
   return record::ExitReason::kCompleted;
 }
 
