@@ -12,13 +12,14 @@
 //     --security: the kairos side at each DDS Security level (interleaved in
 //     every round; by_security in latency.json); the raw side stays plain.
 //
-//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--security L,...] [--record] [--out DIR]
+//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--security L,...] [--record [--record-pairs P]] [--out DIR]
 //     For each N: `kairos run scenarios/catch.yaml --agents N --dds V --mode M
 //     --no-plot --out DIR/N`, sampling VmRSS of the kairos-agent processes.
 //     Writes DIR/scale.json and DIR/scale.png. --security: each N at every
 //     level (`kairos run --secure`), points carry "security" and
 //     rtf_ratio_over_off. --record: each plain point again with --record
-//     (DIR/N-record): RTF ratio, MB per vehicle-second.
+//     (DIR/N-record): RTF ratio, MB per vehicle-second; --record-pairs P:
+//     P (record, plain) pairs alternating, the median of their ratios.
 //
 //   kairos-bench network [--dds cyclone,fastdds] [--delays-ms 0,1,2,5,10,20,50] [--loss-pct 0,1,5] [--out DIR]
 //                        [--jitter-ms J] [--controller smc_tbg|lee] [--playout auto|none|N]
@@ -587,6 +588,7 @@ struct ScaleOptions {
   bool raw = false;
   std::string security = "off";  // levels (parse_security), each N runs at every one
   bool record = false;  ///< also each plain N with --record: real-time factor with/without, file size
+  int record_pairs = 1;  ///< --record: (record, plain) pairs per N, alternating; the ratio is their median
 };
 
 // One `kairos run` of N agents; secure with the identities of secure_dir unless it is "".
@@ -782,21 +784,43 @@ int cmd_scale(const ScaleOptions& o_in) {
                    timed_out ? " (TIMED OUT)" : "");
     if (o.record && level == "off" && !timed_out && !g_stop.load()) {
       // Interleaved with the point above: the same N with --record (kairos-record beside the run;
-      // kairos run refuses --record with --secure, so plain points only).
-      bool rec_timed_out = false;
-      const std::string rdir = o.out + "/" + std::to_string(n) + "-record";
-      json r = scale_point(o, bin, n, rdir, rec_timed_out, "", true);
-      struct stat st{};
-      const double mb = ::stat((rdir + "/run.mcap").c_str(), &st) == 0 ? static_cast<double>(st.st_size) / 1e6 : NAN;
-      const double vs = num("sim_s") * n;
-      r["mcap_mb"] = std::isfinite(mb) ? json(mb) : json(nullptr);
-      r["mb_per_vehicle_s"] = std::isfinite(mb) && vs > 0 ? json(mb / vs) : json(nullptr);
-      const double rtf = r["realtime_factor"].is_number() ? r["realtime_factor"].get<double>() : NAN;
-      p["record"] = r;
-      p["record_rtf_ratio"] = rtf > 0 && num("realtime_factor") > 0 ? json(rtf / num("realtime_factor")) : json(nullptr);
-      std::fprintf(stderr, "  N=%d --record: rtf %.2f (%.2f of without), run.mcap %.1f MB, %.3f MB per vehicle-second%s\n", n,
-                   rtf, rtf / num("realtime_factor"), mb, mb / vs, rec_timed_out ? " (TIMED OUT)" : "");
-      if (!r["success"].get<bool>()) rc = 1;
+      // kairos run refuses --record with --secure, so plain points only). --record-pairs P > 1:
+      // P pairs in all, record then plain again, each ratio against the plain run just before it
+      // (a shared host drifts between pairs); record_rtf_ratio is their median.
+      std::vector<double> ratios;
+      json recs = json::array();
+      double rtf_plain = num("realtime_factor");
+      for (int j = 0; j < o.record_pairs && !g_stop.load(); ++j) {
+        if (j > 0) {
+          bool t = false;
+          const json q = scale_point(o, bin, n, o.out + "/" + std::to_string(n) + "-plain" + std::to_string(j), t, "");
+          rtf_plain = q["realtime_factor"].is_number() ? q["realtime_factor"].get<double>() : NAN;
+        }
+        bool rec_timed_out = false;
+        const std::string rdir = o.out + "/" + std::to_string(n) + "-record" + (j > 0 ? std::to_string(j) : "");
+        json r = scale_point(o, bin, n, rdir, rec_timed_out, "", true);
+        struct stat st{};
+        const double mb = ::stat((rdir + "/run.mcap").c_str(), &st) == 0 ? static_cast<double>(st.st_size) / 1e6 : NAN;
+        const double vs = num("sim_s") * n;
+        r["mcap_mb"] = std::isfinite(mb) ? json(mb) : json(nullptr);
+        r["mb_per_vehicle_s"] = std::isfinite(mb) && vs > 0 ? json(mb / vs) : json(nullptr);
+        const double rtf = r["realtime_factor"].is_number() ? r["realtime_factor"].get<double>() : NAN;
+        r["rtf_plain_before"] = std::isfinite(rtf_plain) ? json(rtf_plain) : json(nullptr);
+        if (rtf > 0 && rtf_plain > 0) ratios.push_back(rtf / rtf_plain);
+        std::fprintf(stderr, "  N=%d --record: rtf %.2f (%.2f of the plain %.2f before it), run.mcap %.1f MB, %.3f MB per vehicle-second%s\n",
+                     n, rtf, rtf / rtf_plain, rtf_plain, mb, mb / vs, rec_timed_out ? " (TIMED OUT)" : "");
+        if (!r["success"].get<bool>()) rc = 1;
+        recs.push_back(std::move(r));
+      }
+      p["record"] = recs.empty() ? json(nullptr) : recs.front();
+      if (recs.size() > 1) p["record_pairs"] = recs;
+      std::sort(ratios.begin(), ratios.end());
+      const std::size_t m = ratios.size();
+      p["record_rtf_ratios"] = ratios;
+      p["record_rtf_ratio"] = m == 0 ? json(nullptr) : json(m % 2 ? ratios[m / 2] : (ratios[m / 2 - 1] + ratios[m / 2]) / 2);
+      if (m > 1)
+        std::fprintf(stderr, "  N=%d --record: median ratio %.2f of %zu pairs (min %.2f, max %.2f)\n", n,
+                     p["record_rtf_ratio"].get<double>(), m, ratios.front(), ratios.back());
     }
       if (o.raw && li == 0 && !timed_out && !g_stop.load()) {
         // Interleaved with the kairos point: the bare prototype (always plain) at the same N and mode.
@@ -872,6 +896,8 @@ int main(int argc, char** argv) {
   sc->add_option("--out", so.out, "output directory (default bench-out/scale-<dds>-<mode>)");
   sc->add_option("--scenario", so.scenario, "scenario (default scenarios/catch.yaml)");
   sc->add_flag("--record", so.record, "after each N also run it with --record: real-time factor with and without, MB per vehicle-second");
+  sc->add_option("--record-pairs", so.record_pairs, "--record: this many (record, plain) pairs per N, alternating; record_rtf_ratio is the median of the pairs' ratios (default 1)")
+      ->check(CLI::Range(1, 50));
   sc->add_flag("--raw", so.raw, "after each N also run the bare prototype in the same mode (vendor API, N pong processes)");
   sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 900: Fast DDS needs ~330 s for N = 64 on 2 cores)")
       ->check(CLI::PositiveNumber);
