@@ -11,6 +11,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   libfastrtps-dev fastddsgen fastdds-tools
   iproute2 procps
+  iceoryx                 # iox-roudi: the shared-memory daemon of Cyclone DDS's iceoryx transport (--transport shm)
   liblz4-dev libzstd-dev
   libboost-dev            # kairos-foxglove: Boost.Beast WebSocket server (header-only)
   openssl libssl-dev      # DDS Security: `kairos security init` (openssl tool), file checks (libcrypto)
