@@ -20,7 +20,7 @@ find_package(CycloneDDS QUIET)
 find_package(fastcdr QUIET)
 find_package(fastrtps QUIET)
 add_executable(kairos-bench src/kairos_bench.cpp src/network.cpp src/proc.cpp)
-target_link_libraries(kairos-bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json kairos_scenario kairos_node_common)
+target_link_libraries(kairos-bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json kairos_scenario kairos_node_common kairos_shm)
 target_compile_definitions(kairos-bench PRIVATE KAIROS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 kairos_warnings(kairos-bench)
 # The plot script next to the executables (kairos-bench looks there first).

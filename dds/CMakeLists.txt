@@ -35,7 +35,8 @@ add_dependencies(kairos_dds_msg kairos_msg_fields)
 add_library(kairos_dds_api STATIC
   src/vendor.cpp
   src/messages.cpp
-  src/pattern.cpp)
+  src/pattern.cpp
+  src/transport.cpp)
 target_include_directories(kairos_dds_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kairos_dds_api PUBLIC kairos_dds_msg Threads::Threads)
 # Linked into the executables and into every plugin (each keeps its own copy).

@@ -39,13 +39,16 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "kairos/dds/transport.hpp"
 #include "kairos/security/security.hpp"
+#include "shm.hpp"
 #include "network.hpp"
 #include "proc.hpp"
 
@@ -545,21 +548,37 @@ int cmd_latency(const LatencyOptions& o_in) {
 // The bare prototype (kairos-bench-raw-<vendor> ping --vehicles N and N pong
 // processes): lockstep when period_us == 0 (its real-time factor at dt = 1 ms
 // and match time), else real time with one step per period_us (late fraction).
+// transport shm: Cyclone with its SharedMemory element on (the iceoryx
+// service of that domain, as kairos), Fast DDS with its builtin SHM + UDPv4.
 json raw_baseline(const std::string& dds, const std::string& bin, int n, long steps, long period_us, double timeout_s,
-                  const std::string& dir) {
+                  const std::string& dir, const std::string& transport = "udp") {
   kb::make_dirs(dir);
   const std::string exe = bin + "/kairos-bench-raw-" + dds;
   if (!executable(exe)) return json{{"error", exe + " not built"}};
-  const std::string d = std::to_string(fresh_domain());
+  const int domain = fresh_domain();
+  const std::string d = std::to_string(domain);
   const std::string ns = std::to_string(steps), t = std::to_string(timeout_s);
+  const bool shm = transport == "shm";
+  std::vector<std::string> extra;
+  if (shm && dds == "fastdds") extra.push_back("--shm");
+  if (shm && dds == "cyclone")
+    ::setenv("CYCLONEDDS_URI",
+             ("<CycloneDDS><Domain Id=\"any\"><SharedMemory><Enable>true</Enable><Prefix>" + kairos::dds::shm_service(domain) +
+              "</Prefix><LogLevel>warn</LogLevel></SharedMemory></Domain></CycloneDDS>")
+                 .c_str(),
+             1);
   std::vector<kb::Child> pongs;
-  for (int i = 0; i < n; ++i)
-    pongs.emplace_back(std::vector<std::string>{exe, "--role", "pong", "--id", std::to_string(i), "--domain", d, "--samples",
-                                                ns, "--warmup", "0", "--timeout-s", t},
-                       i < 4 ? dir + "/pong" + std::to_string(i) + ".log" : std::string());
-  kb::Child ping({exe, "--role", "ping", "--vehicles", std::to_string(n), "--domain", d, "--samples", ns, "--warmup", "0",
-                  "--timeout-s", t, "--period-us", std::to_string(period_us), "--out", dir + "/raw.csv"},
-                 dir + "/ping.log");
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::string> a{exe, "--role", "pong", "--id", std::to_string(i), "--domain", d, "--samples",
+                               ns, "--warmup", "0", "--timeout-s", t};
+    a.insert(a.end(), extra.begin(), extra.end());
+    pongs.emplace_back(a, i < 4 ? dir + "/pong" + std::to_string(i) + ".log" : std::string());
+  }
+  std::vector<std::string> pa{exe, "--role", "ping", "--vehicles", std::to_string(n), "--domain", d, "--samples", ns, "--warmup", "0",
+                              "--timeout-s", t, "--period-us", std::to_string(period_us), "--out", dir + "/raw.csv"};
+  pa.insert(pa.end(), extra.begin(), extra.end());
+  kb::Child ping(pa, dir + "/ping.log");
+  if (shm && dds == "cyclone") ::unsetenv("CYCLONEDDS_URI");
   int rc = -1;
   const double t_end = kb::mono_s() + timeout_s + 5;
   while (kb::mono_s() < t_end && !g_stop.load()) {
@@ -587,16 +606,17 @@ struct ScaleOptions {
   bool raw = false;
   std::string security = "off";  // levels (parse_security), each N runs at every one
   bool record = false;  ///< also each plain N with --record: real-time factor with/without, file size
+  std::string transport = "udp";  ///< --transport list: each N (and its raw baseline) at every one
 };
 
 // One `kairos run` of N agents; secure with the identities of secure_dir unless it is "".
 json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out,
-                 const std::string& secure_dir, bool record = false) {
+                 const std::string& secure_dir, bool record = false, const std::string& transport = "udp") {
   timed_out = false;
   kb::make_dirs(dir);
   std::vector<std::string> argv{bin + "/kairos", "run", o.scenario, "--agents", std::to_string(n), "--dds", o.dds,
                                 "--mode", o.mode, "--domain", std::to_string(fresh_domain(!secure_dir.empty())),
-                                "--no-plot", "--out", dir};
+                                "--no-plot", "--out", dir, "--transport", transport};
   if (o.mode == "realtime") argv.insert(argv.end(), {"--rate", std::to_string(o.rate)});
   if (!secure_dir.empty()) argv.insert(argv.end(), {"--secure", secure_dir});
   if (record) argv.push_back("--record");
@@ -752,6 +772,29 @@ int cmd_scale(const ScaleOptions& o_in) {
     return 3;
   }
   o.scenario = absolute(o.scenario);
+  std::vector<std::string> transports;
+  {
+    std::stringstream ss(o.transport);
+    for (std::string t; std::getline(ss, t, ',');) {
+      if (!kairos::dds::parse_transport(t)) {
+        std::fprintf(stderr, "kairos-bench: --transport '%s': each must be udp or shm (e.g. udp,shm)\n", o.transport.c_str());
+        return 3;
+      }
+      transports.push_back(t);
+    }
+    if (transports.empty()) transports.push_back("udp");
+  }
+  // The bare prototype's Cyclone needs a RouDi too: held for the whole command
+  // (each `kairos run` takes its own lease on the same RouDi).
+  std::unique_ptr<kairos::launch::shm::Lease> shm_lease;
+  if (std::find(transports.begin(), transports.end(), "shm") != transports.end()) {
+    std::string why;
+    shm_lease = kairos::launch::shm::Lease::acquire({kairos::dds::parse_vendor(o.dds).value()}, why);
+    if (!shm_lease) {
+      std::fprintf(stderr, "kairos-bench: --transport shm: %s\n", why.c_str());
+      return 2;
+    }
+  }
   const std::vector<std::string> levels = parse_security(o.security);
   const std::map<std::string, std::string> pki =
       make_pkis(levels, o.out, static_cast<std::size_t>(*std::max_element(ns.begin(), ns.end())));
@@ -765,22 +808,26 @@ int cmd_scale(const ScaleOptions& o_in) {
   for (int n : ns) {
     if (g_stop.load() || stop_here) break;
     double rtf_off = NAN;  // this N's plain real-time factor, when "off" is among the levels
+    for (const std::string& tr : transports)
     for (std::size_t li = 0; li < levels.size() && !g_stop.load() && !stop_here; ++li) {
       const std::string& level = levels[li];
-      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d, security %s ...\n", o.dds.c_str(), o.mode.c_str(), n, level.c_str());
+      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d, transport %s, security %s ...\n", o.dds.c_str(), o.mode.c_str(),
+                   n, tr.c_str(), level.c_str());
       bool timed_out = false;
-      const std::string point_dir = o.out + "/" + std::to_string(n) + (level == "off" ? "" : "-" + level);
-      json p = scale_point(o, bin, n, point_dir, timed_out, pki.at(level));
+      const std::string tr_suffix = tr == "udp" ? "" : "-" + tr;
+      const std::string point_dir = o.out + "/" + std::to_string(n) + tr_suffix + (level == "off" ? "" : "-" + level);
+      json p = scale_point(o, bin, n, point_dir, timed_out, pki.at(level), false, tr);
+      p["transport"] = tr;
       p["security"] = level;
       p["protection_kind"] = protection_kind(pki.at(level));
       auto num = [&](const char* k) { return p[k].is_number() ? p[k].get<double>() : NAN; };
-      if (level == "off") rtf_off = num("realtime_factor");
+      if (level == "off" && tr == transports.front()) rtf_off = num("realtime_factor");
       std::fprintf(stderr,
                    "  N=%d: rtf %.2f, late %.4f, p99 age %.0f, rss/agent %.1f MB (max %.1f, anon %.1f, pss %.1f), discovery %.1f s, success %s%s\n",
                    n, num("realtime_factor"), num("late_fraction"), num("p99_age_steps"), num("rss_mb_per_agent"),
                    num("rss_mb_per_agent_max"), num("rss_anon_mb_per_agent"), num("pss_mb_per_agent"), num("discovery_s"), p["success"].get<bool>() ? "yes" : "NO",
                    timed_out ? " (TIMED OUT)" : "");
-    if (o.record && level == "off" && !timed_out && !g_stop.load()) {
+    if (o.record && level == "off" && tr == transports.front() && !timed_out && !g_stop.load()) {
       // Interleaved with the point above: the same N with --record (kairos-record beside the run;
       // kairos run refuses --record with --secure, so plain points only).
       bool rec_timed_out = false;
@@ -806,7 +853,8 @@ int cmd_scale(const ScaleOptions& o_in) {
         const long period_us = o.mode == "realtime" ? std::lround(1000.0 / o.rate) : 0;  // dt 1 ms
         std::fprintf(stderr, "kairos-bench scale %s: N=%d raw %s baseline (%ld steps)...\n", o.dds.c_str(), n,
                      o.mode.c_str(), steps);
-        const json r = raw_baseline(o.dds, bin, n, steps, period_us, o.point_timeout_s, o.out + "/" + std::to_string(n) + "/raw");
+        const json r = raw_baseline(o.dds, bin, n, steps, period_us, o.point_timeout_s,
+                                    o.out + "/" + std::to_string(n) + "/raw" + tr_suffix, tr);
         p["raw"] = r;
         if (period_us > 0 && r.contains("late_fraction") && r["late_fraction"].is_number()) {
           p["raw_late_fraction"] = r["late_fraction"];
@@ -832,7 +880,7 @@ int cmd_scale(const ScaleOptions& o_in) {
       }
     }
     for (json& q : all)  // each protected level of this N against the plain run
-      if (q["agents"] == n && q["security"] != "off" && std::isfinite(rtf_off) && rtf_off > 0 &&
+      if (q["agents"] == n && q["security"] != "off" && q["transport"] == transports.front() && std::isfinite(rtf_off) && rtf_off > 0 &&
           q["realtime_factor"].is_number()) {
         q["rtf_ratio_over_off"] = q["realtime_factor"].get<double>() / rtf_off;
         std::fprintf(stderr, "  N=%d %s: rtf / plain rtf %.2f\n", n, q["security"].get<std::string>().c_str(),
@@ -872,6 +920,9 @@ int main(int argc, char** argv) {
   sc->add_option("--out", so.out, "output directory (default bench-out/scale-<dds>-<mode>)");
   sc->add_option("--scenario", so.scenario, "scenario (default scenarios/catch.yaml)");
   sc->add_flag("--record", so.record, "after each N also run it with --record: real-time factor with and without, MB per vehicle-second");
+  sc->add_option("--transport", so.transport,
+                 "comma-separated same-host data paths, udp and/or shm (node --transport; default udp): each N, and "
+                 "its --raw baseline, at every one");
   sc->add_flag("--raw", so.raw, "after each N also run the bare prototype in the same mode (vendor API, N pong processes)");
   sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 900: Fast DDS needs ~330 s for N = 64 on 2 cores)")
       ->check(CLI::PositiveNumber);

@@ -49,6 +49,7 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
   run->add_option("--dds-sim", dist.dds_sim, "vendor of kairos-sim (mixed runs)");
   run->add_option("--dds-planner", dist.dds_planner, "vendor of kairos-planner (mixed runs)");
   run->add_option("--dds-agents", dist.dds_agents, "vendor of every kairos-agent (mixed runs)");
+  node::add_transport_flag(*run, dist.transport, launch_transport_default_text());
   run->add_option("--domain", c.domain_text, "DDS domain id 0-232 (default: a fresh one per run; required with --only)");
   run->add_option("--only", c.only, "start only this host's share: sim,planner,agents=A-B (multi-machine runs); sim=S: shard S of --sims M");
   run->add_option("--sims", dist.sims, "M sharded sims, each integrating the vehicles i = S (mod M); trajectory.csv and "

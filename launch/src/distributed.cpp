@@ -1,4 +1,5 @@
 #include "distributed.hpp"
+#include "shm.hpp"
 
 #include <unistd.h>
 
@@ -90,8 +91,22 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
     return node::kExitUsage;
   }
   auto vendor = [&](const std::string& specific) { return !specific.empty() ? specific : d.dds; };
+  shm::RunTransport transport;  // outlives the children (declared before the supervisor)
+  try {
+    transport = shm::run_transport(d.transport, kDefaultTransport,
+                                   {dds::resolve_vendor(vendor(d.dds_sim)), dds::resolve_vendor(vendor(d.dds_planner)),
+                                    dds::resolve_vendor(vendor(d.dds_agents))});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kairos: %s\n", e.what());
+    return node::kExitUsage;
+  }
+  if (!transport.error.empty()) {
+    std::fprintf(stderr, "kairos: %s\n", transport.error.c_str());
+    return node::kExitMiddleware;
+  }
   auto common = [&](const std::string& v) {
-    std::vector<std::string> a{"--scenario", d.scenario_path, "--domain", std::to_string(domain)};
+    std::vector<std::string> a{"--scenario", d.scenario_path, "--domain", std::to_string(domain), "--transport",
+                               dds::to_string(transport.transport)};
     if (!v.empty()) a.insert(a.end(), {"--dds", v});
     if (!d.secure_dir.empty()) a.insert(a.end(), {"--secure", d.secure_dir});
     return a;

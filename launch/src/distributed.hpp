@@ -8,6 +8,7 @@
 #include <string>
 
 #include "inprocess.hpp"
+#include "kairos/dds/transport.hpp"
 
 namespace kairos::launch {
 
@@ -28,7 +29,14 @@ struct DistributedOptions {
   double timeout_s = 0.0;        ///< 0: derived from the scenario
   std::string controller;        ///< passed to every kairos-agent as --controller ("" = the scenario's)
   std::string secure_dir;        ///< --secure DIR (absolute): DDS Security for every process
+  std::string transport;         ///< --transport udp|shm ("" = kDefaultTransport, falling back to udp)
 };
+
+/// What `kairos run` uses without --transport (bench/FINDINGS.md "Shared memory").
+constexpr dds::Transport kDefaultTransport = dds::Transport::Udp;
+inline const char* launch_transport_default_text() {
+  return kDefaultTransport == dds::Transport::Shm ? "shm, else udp when RouDi cannot start" : "udp";
+}
 
 /// Parses "--only sim,planner,agents=0-3,agents=5" into the options; returns
 /// an error message ("" when fine).

@@ -21,6 +21,7 @@
 #include "kairos/scenario/scenario.hpp"
 #include "replay_player.hpp"
 #include "shards.hpp"
+#include "shm.hpp"
 #include "sweep_cmd.hpp"
 #include "kairos/security/security.hpp"
 
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   using namespace kairos;
   if (argc >= 2 && std::string(argv[1]) == "security") return security::cli_main(argc - 1, argv + 1);
   if (argc >= 2 && std::string(argv[1]) == "replay") return launch::replay_main(argc - 1, argv + 1);
+  if (argc >= 2 && std::string(argv[1]) == "shm") return launch::shm::shm_main(argc - 1, argv + 1);
   if (argc >= 2 && std::string(argv[1]) == "merge-shards") return launch::merge_shards_main(argc - 1, argv + 1);
   auto parsed = launch::parse_args(argc, argv, std::cout, std::cerr);
   if (const int* rc = std::get_if<int>(&parsed)) return *rc;

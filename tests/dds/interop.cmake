@@ -27,7 +27,7 @@ foreach(type state command plan swarm status)
         LABELS "interop;dds"
         TIMEOUT 60
         # kairos defaults: a user's Cyclone URI or SHM switch must not change the test.
-        ENVIRONMENT "CYCLONEDDS_URI=;KAIROS_FASTDDS_SHM=")
+        ENVIRONMENT "CYCLONEDDS_URI=;KAIROS_TRANSPORT=")
     endforeach()
   endforeach()
 endforeach()

@@ -88,3 +88,18 @@ endif()
 add_dependencies(test_system_shard kairos kairos-sim kairos-agent kairos-planner)
 kairos_warnings(test_system_shard)
 gtest_discover_tests(test_system_shard PROPERTIES LABELS system TIMEOUT ${_timeout_600})
+
+# --transport shm: each vendor's lockstep run over shared memory equals the
+# in-process run and keeps its states and commands off UDP (own network
+# namespace: root); after a kill -9 of every process nothing is left in
+# /dev/shm or running. One RouDi per host (iceoryx 2.0), stopped by the kill
+# test: one at a time (RESOURCE_LOCK).
+add_executable(test_system_shm test_shm.cpp)
+target_link_libraries(test_system_shm PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_system_shm PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+kairos_reserve_domains(_shm_domains 3)
+target_compile_definitions(test_system_shm PRIVATE KAIROS_TEST_DOMAIN_BASE=${_shm_domains} KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(test_system_shm kairos kairos-sim kairos-agent kairos-planner)
+kairos_warnings(test_system_shm)
+gtest_discover_tests(test_system_shm PROPERTIES LABELS system TIMEOUT ${_timeout_300} RESOURCE_LOCK iceoryx)

@@ -16,7 +16,7 @@
 //    group, which every participant of the host has joined, so each agent
 //    receives and drops every vehicle's states and commands (O(N^2) work;
 //    bench/FINDINGS.md "Recording overhead"),
-//  - never enables iceoryx shared memory (it blocks/aborts without iox-roudi).
+//  - enables iceoryx shared memory only with --transport shm (shm_config()).
 // With CYCLONEDDS_URI set, Cyclone reads the user's configuration unchanged.
 #include <dds/dds.h>
 
@@ -29,6 +29,7 @@
 
 #include "cyclone_convert.hpp"
 #include "kairos/dds/backend.hpp"
+#include "kairos/dds/transport.hpp"
 
 namespace kairos::dds::cyclone {
 namespace {
@@ -115,6 +116,29 @@ union AnySample {
   kairos_msg_AgentStatus e;
 };
 
+// ---- transport ----------------------------------------------------------
+// --transport shm: the domain attaches to the host's RouDi, and every endpoint
+// whose QoS Cyclone 0.10 accepts on iceoryx uses it for peers on this host
+// (keep-last, volatile or transient-local, automatic liveliness, infinite
+// deadline, fixed-size type: State, Command, Swarm; Status has manual
+// liveliness). The Prefix names the domain's iceoryx services, so runs on other
+// domains sharing the RouDi never see each other's samples.
+std::string shm_config(int domain_id) {
+  if (transport() != Transport::Shm) return "";
+  return "<SharedMemory><Enable>true</Enable><Prefix>" + shm_service(domain_id) +
+         "</Prefix><LogLevel>warn</LogLevel></SharedMemory>";
+}
+
+// The plan stays on the network path: iceoryx keeps a transient-local history
+// per writer, not per instance, so a late-joining agent would get only the
+// last vehicle's plan (and through iceoryx a reader is treated as having
+// acknowledged everything, so the network never repairs it). Ignoring samples
+// of the own participant makes an endpoint ineligible and changes nothing for
+// kairos: no process both writes and reads plans on one participant.
+void keep_off_iceoryx(dds_qos_t* q) {
+  if (transport() == Transport::Shm) dds_qset_ignorelocal(q, DDS_IGNORELOCAL_PARTICIPANT);
+}
+
 // ---- QoS ------------------------------------------------------------------
 struct Qos {
   dds_qos_t* q;
@@ -134,6 +158,7 @@ struct Qos {
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
     dds_qset_liveliness(q, s.liveliness_manual ? DDS_LIVELINESS_MANUAL_BY_TOPIC : DDS_LIVELINESS_AUTOMATIC,
                         s.liveliness_lease_ns > 0 ? static_cast<dds_duration_t>(s.liveliness_lease_ns) : DDS_INFINITY);
+    if (p == QosProfile::Plan) keep_off_iceoryx(q);
   }
   ~Qos() { dds_delete_qos(q); }
   Qos(const Qos&) = delete;
@@ -170,7 +195,8 @@ std::string default_config(int domain_id) {
          // 100 ms max_blocking_time whenever that reader lagged (N = 16 real
          // time: every agent lost at step 0; bench/FINDINGS.md).
          "<Watermarks><WhcHigh>500kB</WhcHigh><WhcHighInit>500kB</WhcHighInit><WhcAdaptive>false</WhcAdaptive></Watermarks>"
-         "</Internal>"
+         "</Internal>" +
+         shm_config(domain_id) +
          "</Domain></CycloneDDS>";
 }
 
@@ -181,6 +207,9 @@ std::shared_ptr<Domain> acquire_domain(int domain_id) {
   static std::map<int, std::weak_ptr<Domain>> domains;
   std::lock_guard<std::mutex> lock(mu);
   if (auto d = domains[domain_id].lock()) return d;
+  if (transport() == Transport::Shm && !roudi_running())
+    throw Error("cyclone: --transport shm needs iceoryx's RouDi and none is running (kairos run starts one; "
+                "or start iox-roudi, or use --transport udp)");
   auto d = std::make_shared<Domain>();
   const std::string cfg = default_config(domain_id);
   d->handle = dds_create_domain(static_cast<dds_domainid_t>(domain_id), cfg.c_str());

@@ -1,9 +1,10 @@
 #include "fastdds_qos.hpp"
 
+#include "kairos/dds/transport.hpp"
+
 #include <arpa/inet.h>
 #include <ifaddrs.h>
 #include <net/if.h>
-#include <strings.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 namespace kairos::dds::fastdds {
@@ -28,13 +30,6 @@ namespace {
 const char* env(const char* name) {
   const char* v = std::getenv(name);
   return (v != nullptr && *v != '\0') ? v : nullptr;
-}
-
-bool env_true(const char* name) {
-  const char* v = env(name);
-  if (v == nullptr) return false;
-  return std::strcmp(v, "0") != 0 && strcasecmp(v, "false") != 0 && strcasecmp(v, "no") != 0 &&
-         strcasecmp(v, "off") != 0;
 }
 
 Duration_t from_ns(std::int64_t ns) {
@@ -134,6 +129,17 @@ static void set_security(fd::DomainParticipantQos& q, const Security& s) {
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
+// --transport shm: Fast DDS's shared-memory transport beside UDPv4. Fast DDS
+// then sends user data to a participant of this host through its shared-memory
+// port and keeps UDP for discovery, other hosts and Cyclone peers. Its segments
+// (/dev/shm/fastrtps_*) outlive a killed process; launch/src/shm.cpp removes
+// them (`fastdds shm clean`). Data-sharing stays off (apply_common).
+static void add_shm_transport(fd::DomainParticipantQos& q) {
+  if (transport() != Transport::Shm) return;
+  q.transport().user_transports.insert(q.transport().user_transports.begin(),
+                                       std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+}
+
 fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions& options) {
   load_profiles_once();
   fd::DomainParticipantQos q;
@@ -145,7 +151,7 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
   const bool xml_transport = !(q.transport().user_transports == lib.transport().user_transports &&
                                q.transport().use_builtin_transports == lib.transport().use_builtin_transports);
   const std::uint32_t range = peer_range(q, domain_id);
-  if (!xml_transport && !env_true("KAIROS_FASTDDS_SHM")) {
+  if (!xml_transport) {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->maxInitialPeersRange = range;
     // Discovery among dozens of participants on one host bursts well past the
@@ -156,6 +162,7 @@ fd::DomainParticipantQos participant_qos(int domain_id, const ParticipantOptions
     q.transport().use_builtin_transports = false;
     q.transport().user_transports.clear();
     q.transport().user_transports.push_back(udp);
+    add_shm_transport(q);
   }
 
   // --- discovery (SPDP) ---

@@ -20,8 +20,8 @@ void load_profiles_once();
 
 // Default participant QoS of the (XML) default profile, with kairos defaults
 // applied to every setting the XML left at its Fast DDS default:
-//  - transports: UDPv4 only (no shared memory: nothing left in /dev/shm, even
-//    after SIGKILL); KAIROS_FASTDDS_SHM=1 keeps Fast DDS's builtin SHM+UDPv4.
+//  - transports: UDPv4 only (nothing in /dev/shm), with --transport shm
+//    (KAIROS_TRANSPORT=shm) Fast DDS's shared-memory transport beside it.
 //  - discovery: multicast plus unicast initial peers 127.0.0.1 (+ the addresses in
 //    KAIROS_FASTDDS_PEERS, comma separated) over a participant-id range wide enough
 //    for 100+ participants per host, so peers that do not listen to multicast

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "kairos/dds/transport.hpp"
 #include "kairos/security/security.hpp"
 
 namespace kairos::node {
@@ -26,7 +27,18 @@ std::chrono::steady_clock::time_point g_start = std::chrono::steady_clock::now()
 void add_dds_flags(CLI::App& app, DdsFlags& f) {
   app.add_option("--dds", f.dds, "DDS vendor: cyclone|fastdds (default: env KAIROS_DDS, else cyclone)");
   app.add_option("--domain", f.domain, "DDS domain id 0..232 (default 0)")->check(CLI::Range(0, 232));
+  add_transport_flag(app, f.transport, "env KAIROS_TRANSPORT, else udp")->each([](const std::string& v) {
+    if (auto t = dds::parse_transport(v)) dds::set_transport(*t);  // read by the vendor plugins
+  });
   app.add_option("--secure", f.secure, "DDS Security: directory made by `kairos security init` (default: off)");
+}
+
+CLI::Option* add_transport_flag(CLI::App& app, std::string& value, const std::string& default_text) {
+  return app
+      .add_option("--transport", value,
+                  "same-host data path: udp, or shm (shared memory: Cyclone over iceoryx's RouDi, Fast DDS's SHM "
+                  "transport; docs/shm.md) (default: " + default_text + ")")
+      ->check(CLI::IsMember({"udp", "shm"}));
 }
 
 dds::Security security_for(const DdsFlags& f, const std::string& identity, std::size_t agents) {

@@ -18,7 +18,11 @@ struct DdsFlags {
   std::string dds;  ///< empty: KAIROS_DDS, else cyclone
   int domain = 0;
   std::string secure;  ///< --secure DIR: DDS Security with this process's identity from DIR
+  std::string transport;  ///< --transport udp|shm ("" = KAIROS_TRANSPORT, else udp); stored in KAIROS_TRANSPORT
 };
+/// The one --transport option (dds/transport.hpp): the nodes (add_dds_flags),
+/// `kairos run` and kairos-bench. `default_text` says what "not given" means.
+CLI::Option* add_transport_flag(CLI::App& app, std::string& value, const std::string& default_text);
 void add_dds_flags(CLI::App& app, DdsFlags& f);
 /// The DDS Security files of `identity` (sim, planner, agent-<i>) when --secure
 /// is given, checked (security::check); disabled otherwise. Throws
