@@ -19,6 +19,7 @@
 //  - enables iceoryx shared memory only with --transport shm (shm_config()).
 // With CYCLONEDDS_URI set, Cyclone reads the user's configuration unchanged.
 #include <dds/dds.h>
+#include <dds/ddsc/dds_loan_api.h>
 
 #include <atomic>
 #include <cstdlib>
@@ -242,12 +243,21 @@ class CycloneWriter final : public backend::WriterImpl {
     wr_.h = dds_create_writer(pp, topic_.h, q.q, nullptr);
     if (wr_.h < 0) fail("dds_create_writer on topic '" + topic + "'", wr_.h);
     topic_name_ = topic;
+    loan_ = dds_is_loan_available(wr_.h);  // on iceoryx (--transport shm)
   }
   ~CycloneWriter() override {
     if (wr_.h > 0) dds_delete(wr_.h);
     wr_.h = 0;
   }
   void write(const void* sample) override {
+    void* chunk = nullptr;
+    if (loan_ && dds_loan_sample(wr_.h, &chunk) == DDS_RETCODE_OK) {
+      // Converted straight into the iceoryx chunk, which dds_write publishes without a copy.
+      ops_.to(sample, chunk);
+      const dds_return_t rc = dds_write(wr_.h, chunk);
+      if (rc != DDS_RETCODE_OK) fail("dds_write (loaned) on topic '" + topic_name_ + "'", rc);
+      return;
+    }
     AnySample c;
     ops_.to(sample, &c);
     const dds_return_t rc = dds_write(wr_.h, &c);
@@ -271,6 +281,7 @@ class CycloneWriter final : public backend::WriterImpl {
   Entity topic_;  // declared first: deleted after the writer
   Entity wr_;
   std::string topic_name_;
+  bool loan_ = false;
 };
 
 // ---- reader -------------------------------------------------------------
