@@ -141,12 +141,18 @@ std::vector<std::string> list_dev_shm(const char* prefix) {
 
 // Fast DDS's own cleaner removes the segments and ports whose lock no live
 // process holds.
+std::vector<std::string> fastdds_files() {
+  auto v = list_dev_shm("fastrtps_");
+  for (std::string& p : list_dev_shm("sem.fastrtps_")) v.push_back(std::move(p));
+  return v;
+}
+
 void clean_fastdds(std::vector<std::string>& removed) {
-  const auto before = list_dev_shm("fastrtps_");
+  const auto before = fastdds_files();
   if (before.empty()) return;
   const int rc = std::system("fastdds shm clean >/dev/null 2>&1");
   (void)rc;
-  const auto after = list_dev_shm("fastrtps_");
+  const auto after = fastdds_files();
   for (const std::string& p : before)
     if (std::find(after.begin(), after.end(), p) == after.end()) removed.push_back(p);
 }
@@ -296,7 +302,7 @@ int shm_main(int argc, char** argv) {
     std::printf("RouDi: %s%s\n", dds::roudi_running() ? "running" : "not running",
                 kairos_roudi() ? " (started by kairos)" : "");
     std::printf("runs holding the lease: %s\n", no_lease_holder() ? "none" : "some");
-    for (const char* pre : {"iceoryx", "fastrtps_"})
+    for (const char* pre : {"iceoryx", "fastrtps_", "sem.fastrtps_"})
       for (const std::string& p : list_dev_shm(pre)) std::printf("%s\n", p.c_str());
     return node::kExitOk;
   }

@@ -49,8 +49,10 @@ const std::string& reference_csv() {
   return csv;
 }
 
-// "Udp: InDatagrams NoPorts InErrors OutDatagrams ..." -> OutDatagrams.
-long udp_out_datagrams(const std::string& snmp) {
+// "Udp: InDatagrams NoPorts ..." -> InDatagrams: the datagrams some socket of
+// the namespace received (NoPorts, Fast DDS's announcements to the unused
+// ports of its peer range, are not counted).
+long udp_in_datagrams(const std::string& snmp) {
   std::istringstream in(snmp);
   std::string names, values, line;
   while (std::getline(in, line)) {
@@ -65,14 +67,14 @@ long udp_out_datagrams(const std::string& snmp) {
   std::istringstream n(names), v(values);
   std::string name, value;
   while (n >> name && v >> value)
-    if (name == "OutDatagrams") return std::stol(value);
+    if (name == "InDatagrams") return std::stol(value);
   return -1;
 }
 
 struct NetnsRun {
   kairos::test::ProcessResult proc;
   int kairos_exit = -1;
-  long udp_out = -1;
+  long udp_in = -1;
   nlohmann::json metrics;
   std::string dir;
 };
@@ -87,7 +89,7 @@ NetnsRun run_in_netns(const std::string& name, const std::vector<std::string>& e
   r.proc = run_process({"/usr/bin/unshare", "--net", "/bin/sh", "-c", cmd}, std::chrono::seconds(300));
   const std::string rc = read_file(r.dir + "/rc");
   if (!rc.empty()) r.kairos_exit = std::stoi(rc);
-  r.udp_out = udp_out_datagrams(read_file(r.dir + "/snmp"));
+  r.udp_in = udp_in_datagrams(read_file(r.dir + "/snmp"));
   r.metrics = read_json(r.dir + "/metrics.json");
   return r;
 }
@@ -102,10 +104,12 @@ void shm_lockstep_equals_inprocess(const std::string& vendor, int domain) {
   const long steps = std::lround(r.metrics["sim_s"].get<double>() / 0.001);
   const long agents = static_cast<long>(r.metrics["vehicles"].size());
   const long hot_path = 2 * agents * steps;  // states + commands, each >= 1 datagram over UDP
-  ASSERT_GT(r.udp_out, 0) << "no UDP counters read";
-  EXPECT_LT(r.udp_out, hot_path / 10) << r.udp_out << " UDP datagrams sent for " << hot_path
-                                      << " hot-path samples: the states and commands went over UDP";
-  std::printf("%s --transport shm: %ld UDP datagrams for %ld hot-path samples\n", vendor.c_str(), r.udp_out, hot_path);
+  ASSERT_GT(r.udp_in, 0) << "no UDP counters read (discovery is on UDP)";
+  // Measured: Cyclone 359, Fast DDS 1500 for 48 000 (over udp: 49 679 and 50 225).
+  EXPECT_LT(r.udp_in, hot_path / 10) << r.udp_in << " UDP datagrams received for " << hot_path
+                                     << " hot-path samples: the states and commands went over UDP";
+  std::printf("%s --transport shm: %ld UDP datagrams received for %ld hot-path samples\n", vendor.c_str(), r.udp_in,
+              hot_path);
 }
 
 std::vector<pid_t> pids_matching(const std::string& needle) {
@@ -128,7 +132,7 @@ std::set<std::string> shm_entries() {
     if (DIR* d = opendir(dir)) {
       while (dirent* e = readdir(d)) {
         const std::string n = e->d_name;
-        if (n.rfind("iceoryx", 0) == 0 || n.rfind("fastrtps_", 0) == 0 || n == "roudi" || n == "root" ||
+        if (n.rfind("iceoryx", 0) == 0 || n.rfind("fastrtps_", 0) == 0 || n.rfind("sem.fastrtps_", 0) == 0 || n == "roudi" || n == "root" ||
             n == "iox-unique-roudi.lock" || n == "roudi.lock")
           names.insert(std::string(dir) + "/" + n);
       }
@@ -149,7 +153,8 @@ TEST(ShmTransport, FastDdsOverSharedMemoryEqualsTheInProcessRunAndKeepsStatesAnd
 TEST(ShmTransport, AfterKill9OfEveryProcessNothingOfKairosOrIceoryxIsLeft) {
   // Before: nothing of a previous run (the cleanup path is idempotent).
   run_process({kBin, "shm", "clean"}, std::chrono::seconds(30));
-  ASSERT_TRUE(shm_entries().empty()) << "left before the test by someone else: " << *shm_entries().begin();
+  const std::set<std::string> before = shm_entries();  // of live processes outside this test, if any
+  for (const std::string& e : before) ASSERT_EQ(e.find("iceoryx"), std::string::npos) << "a RouDi runs: " << e;
   const int domain = kDomainBase + 2;
   const std::string dir = fresh_dir("shm-kill");
   const std::string dom = "--domain " + std::to_string(domain) + " ";
@@ -195,7 +200,9 @@ TEST(ShmTransport, AfterKill9OfEveryProcessNothingOfKairosOrIceoryxIsLeft) {
 
   const auto clean = run_process({kBin, "shm", "clean"}, std::chrono::seconds(30));
   EXPECT_EQ(clean.exit_code, 0) << clean.output;
-  const auto left = shm_entries();
+  std::set<std::string> left;
+  for (const std::string& e : shm_entries())
+    if (!before.count(e)) left.insert(e);
   std::string names;
   for (const std::string& e : left) names += " " + e;
   EXPECT_TRUE(left.empty()) << "left after kill -9 and kairos shm clean:" << names << "\n" << clean.output;
