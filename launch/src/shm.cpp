@@ -193,7 +193,10 @@ pid_t spawn_roudi(std::string& error) {
       ::dup2(fd, 2);
     }
     ::chdir("/");
-    ::execlp("iox-roudi", "iox-roudi", "-c", cfg.c_str(), "-l", "warning", static_cast<char*>(nullptr));
+    // Monitoring off: on a loaded host a client that misses its keep-alives
+    // would be declared dead and its ports removed mid-run (seen at load 150);
+    // the resources of a killed client go with RouDi, stopped by the last run.
+    ::execlp("iox-roudi", "iox-roudi", "-c", cfg.c_str(), "-l", "warning", "-m", "off", static_cast<char*>(nullptr));
     std::fprintf(stderr, "exec iox-roudi: %s\n", std::strerror(errno));
     ::_exit(127);
   }

@@ -118,24 +118,27 @@ union AnySample {
 };
 
 // ---- transport ----------------------------------------------------------
-// --transport shm: the domain attaches to the host's RouDi, and every endpoint
-// whose QoS Cyclone 0.10 accepts on iceoryx uses it for peers on this host
-// (keep-last, volatile or transient-local, automatic liveliness, infinite
-// deadline, fixed-size type: State, Command, Swarm; Status has manual
-// liveliness). The Prefix names the domain's iceoryx services, so runs on other
-// domains sharing the RouDi never see each other's samples.
+// --transport shm: the domain attaches to the host's RouDi, and the hot path
+// (State, Command) uses iceoryx for peers on this host: Cyclone 0.10 accepts
+// an endpoint on iceoryx when it is keep-last, volatile or transient-local,
+// automatic liveliness, infinite deadline, of a fixed-size type (Status has
+// manual liveliness: never). The Prefix names the domain's iceoryx services,
+// so runs on other domains sharing the RouDi never see each other's samples.
 std::string shm_config(int domain_id) {
   if (transport() != Transport::Shm) return "";
   return "<SharedMemory><Enable>true</Enable><Prefix>" + shm_service(domain_id) +
          "</Prefix><LogLevel>warn</LogLevel></SharedMemory>";
 }
 
-// The plan stays on the network path: iceoryx keeps a transient-local history
-// per writer, not per instance, so a late-joining agent would get only the
-// last vehicle's plan (and through iceoryx a reader is treated as having
-// acknowledged everything, so the network never repairs it). Ignoring samples
-// of the own participant makes an endpoint ineligible and changes nothing for
-// kairos: no process both writes and reads plans on one participant.
+// Plan and Swarm stay on the network path. DDS reports a match before
+// iceoryx has connected the subscriber (RouDi connects ports in its own
+// loop), so a sample written once right after the match can be lost: the
+// sim's initial swarm state was (the planner timed out at N = 16), while the
+// sim re-sends an unanswered state and the agents answer every state. And
+// iceoryx keeps a transient-local history per writer, not per instance: a
+// late-joining agent got only the last vehicle's plan. Ignoring samples of the
+// own participant makes an endpoint ineligible and changes nothing for kairos:
+// no process both writes and reads plans or swarm states on one participant.
 void keep_off_iceoryx(dds_qos_t* q) {
   if (transport() == Transport::Shm) dds_qset_ignorelocal(q, DDS_IGNORELOCAL_PARTICIPANT);
 }
@@ -159,7 +162,7 @@ struct Qos {
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
     dds_qset_liveliness(q, s.liveliness_manual ? DDS_LIVELINESS_MANUAL_BY_TOPIC : DDS_LIVELINESS_AUTOMATIC,
                         s.liveliness_lease_ns > 0 ? static_cast<dds_duration_t>(s.liveliness_lease_ns) : DDS_INFINITY);
-    if (p == QosProfile::Plan) keep_off_iceoryx(q);
+    if (p == QosProfile::Plan || p == QosProfile::Swarm) keep_off_iceoryx(q);
   }
   ~Qos() { dds_delete_qos(q); }
   Qos(const Qos&) = delete;
