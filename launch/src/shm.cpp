@@ -141,6 +141,22 @@ std::vector<std::string> list_dev_shm(const char* prefix) {
 
 // Fast DDS's own cleaner removes the segments and ports whose lock no live
 // process holds.
+// Every process's memory map that this user may read, concatenated.
+std::string all_maps() {
+  std::string out = " ";
+  if (DIR* d = ::opendir("/proc")) {
+    while (const dirent* e = ::readdir(d)) {
+      if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
+      std::ifstream f(std::string("/proc/") + e->d_name + "/maps");
+      std::stringstream ss;
+      ss << f.rdbuf();
+      out += ss.str();
+    }
+    ::closedir(d);
+  }
+  return out;
+}
+
 std::vector<std::string> fastdds_files() {
   auto v = list_dev_shm("fastrtps_");
   for (std::string& p : list_dev_shm("sem.fastrtps_")) v.push_back(std::move(p));
@@ -152,9 +168,25 @@ void clean_fastdds(std::vector<std::string>& removed) {
   if (before.empty()) return;
   const int rc = std::system("fastdds shm clean >/dev/null 2>&1");
   (void)rc;
+  // It only looks at segments with their "_el" lock file. A process killed
+  // while it set up a port leaves the port (and its semaphore) without one.
+  std::string maps;
+  for (const std::string& p : fastdds_files()) {
+    if (p.size() > 3 && (p.compare(p.size() - 3, 3, "_el") == 0 || p.compare(p.size() - 3, 3, "_sl") == 0)) continue;
+    if (p.rfind("/dev/shm/sem.", 0) == 0) continue;
+    struct stat st {};
+    if (::stat((p + "_el").c_str(), &st) == 0) continue;  // fastdds shm clean found it in use
+    if (maps.empty()) maps = all_maps();
+    const std::string name = p.substr(std::strlen("/dev/shm/"));
+    if (maps.find(p) != std::string::npos) continue;  // mapped by a live process
+    remove_if_present(p, removed);
+    remove_if_present("/dev/shm/sem." + name + "_mutex", removed);
+  }
   const auto after = fastdds_files();
   for (const std::string& p : before)
-    if (std::find(after.begin(), after.end(), p) == after.end()) removed.push_back(p);
+    if (std::find(after.begin(), after.end(), p) == after.end() &&
+        std::find(removed.begin(), removed.end(), p) == removed.end())
+      removed.push_back(p);
 }
 
 // Caller holds the start lock and no run holds the lease.
