@@ -23,7 +23,7 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
   Cli c;
   CLI::App app{"kairos: time-parametrized cooperative quadrotor flight (quaternion SMC + TBG) over DDS"};
   app.require_subcommand(1);
-  app.footer("Also: kairos replay FILE.mcap --domain D (republish a recording; kairos replay --help), kairos security (DDS Security files)");
+  app.footer("Also: kairos replay FILE.mcap --domain D (republish a recording; kairos replay --help), kairos security (DDS Security files), kairos shm clean|status (shared-memory left-overs; docs/shm.md)");
   CLI::App* run = app.add_subcommand("run", "run a scenario and write its run directory");
   RunOptions& opt = c.opt;
   DistributedOptions& dist = c.dist;
