@@ -40,13 +40,16 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "kairos/dds/transport.hpp"
 #include "kairos/security/security.hpp"
+#include "shm.hpp"
 #include "network.hpp"
 #include "proc.hpp"
 
@@ -620,21 +623,37 @@ json flight_costs(const std::vector<FlightSample>& series, int n, double wall_s,
 // The bare prototype (kairos-bench-raw-<vendor> ping --vehicles N and N pong
 // processes): lockstep when period_us == 0 (its real-time factor at dt = 1 ms
 // and match time), else real time with one step per period_us (late fraction).
+// transport shm: Cyclone with its SharedMemory element on (the iceoryx
+// service of that domain, as kairos), Fast DDS with its builtin SHM + UDPv4.
 json raw_baseline(const std::string& dds, const std::string& bin, int n, long steps, long period_us, double timeout_s,
-                  const std::string& dir) {
+                  const std::string& dir, const std::string& transport = "udp") {
   kb::make_dirs(dir);
   const std::string exe = bin + "/kairos-bench-raw-" + dds;
   if (!executable(exe)) return json{{"error", exe + " not built"}};
-  const std::string d = std::to_string(fresh_domain());
+  const int domain = fresh_domain();
+  const std::string d = std::to_string(domain);
   const std::string ns = std::to_string(steps), t = std::to_string(timeout_s);
+  const bool shm = transport == "shm";
+  std::vector<std::string> extra;
+  if (shm && dds == "fastdds") extra.push_back("--shm");
+  if (shm && dds == "cyclone")
+    ::setenv("CYCLONEDDS_URI",
+             ("<CycloneDDS><Domain Id=\"any\"><SharedMemory><Enable>true</Enable><Prefix>" + kairos::dds::shm_service(domain) +
+              "</Prefix><LogLevel>warn</LogLevel></SharedMemory></Domain></CycloneDDS>")
+                 .c_str(),
+             1);
   std::vector<kb::Child> pongs;
-  for (int i = 0; i < n; ++i)
-    pongs.emplace_back(std::vector<std::string>{exe, "--role", "pong", "--id", std::to_string(i), "--domain", d, "--samples",
-                                                ns, "--warmup", "0", "--timeout-s", t},
-                       i < 4 ? dir + "/pong" + std::to_string(i) + ".log" : std::string());
-  kb::Child ping({exe, "--role", "ping", "--vehicles", std::to_string(n), "--domain", d, "--samples", ns, "--warmup", "0",
-                  "--timeout-s", t, "--period-us", std::to_string(period_us), "--out", dir + "/raw.csv"},
-                 dir + "/ping.log");
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::string> a{exe, "--role", "pong", "--id", std::to_string(i), "--domain", d, "--samples",
+                               ns, "--warmup", "0", "--timeout-s", t};
+    a.insert(a.end(), extra.begin(), extra.end());
+    pongs.emplace_back(a, i < 4 ? dir + "/pong" + std::to_string(i) + ".log" : std::string());
+  }
+  std::vector<std::string> pa{exe, "--role", "ping", "--vehicles", std::to_string(n), "--domain", d, "--samples", ns, "--warmup", "0",
+                              "--timeout-s", t, "--period-us", std::to_string(period_us), "--out", dir + "/raw.csv"};
+  pa.insert(pa.end(), extra.begin(), extra.end());
+  kb::Child ping(pa, dir + "/ping.log");
+  if (shm && dds == "cyclone") ::unsetenv("CYCLONEDDS_URI");
   int rc = -1;
   const double t_end = kb::mono_s() + timeout_s + 5;
   std::vector<pid_t> pong_pids;
@@ -669,16 +688,18 @@ struct ScaleOptions {
   bool record = false;  ///< also each plain N with --record: real-time factor with/without, file size
   std::string discovery;  ///< comma-separated kairos run --discovery modes, each N at every one ("" = the default)
   int record_pairs = 1;  ///< --record: (record, plain) pairs per N, alternating; the ratio is their median
+  std::string transport = "udp";  ///< --transport list: each N (and its raw baseline) at every one
 };
 
 // One `kairos run` of N agents; secure with the identities of secure_dir unless it is "".
 json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out,
-                 const std::string& secure_dir, bool record = false, const std::string& discovery = "") {
+                 const std::string& secure_dir, bool record = false, const std::string& discovery = "",
+                 const std::string& transport = "udp") {
   timed_out = false;
   kb::make_dirs(dir);
   std::vector<std::string> argv{bin + "/kairos", "run", o.scenario, "--agents", std::to_string(n), "--dds", o.dds,
                                 "--mode", o.mode, "--domain", std::to_string(fresh_domain(!secure_dir.empty())),
-                                "--no-plot", "--out", dir};
+                                "--no-plot", "--out", dir, "--transport", transport};
   if (o.mode == "realtime") argv.insert(argv.end(), {"--rate", std::to_string(o.rate)});
   if (!secure_dir.empty()) argv.insert(argv.end(), {"--secure", secure_dir});
   if (record) argv.push_back("--record");
@@ -840,6 +861,29 @@ int cmd_scale(const ScaleOptions& o_in) {
     return 3;
   }
   o.scenario = absolute(o.scenario);
+  std::vector<std::string> transports;
+  {
+    std::stringstream ss(o.transport);
+    for (std::string t; std::getline(ss, t, ',');) {
+      if (!kairos::dds::parse_transport(t)) {
+        std::fprintf(stderr, "kairos-bench: --transport '%s': each must be udp or shm (e.g. udp,shm)\n", o.transport.c_str());
+        return 3;
+      }
+      transports.push_back(t);
+    }
+    if (transports.empty()) transports.push_back("udp");
+  }
+  // The bare prototype's Cyclone needs a RouDi too: held for the whole command
+  // (each `kairos run` takes its own lease on the same RouDi).
+  std::unique_ptr<kairos::launch::shm::Lease> shm_lease;
+  if (std::find(transports.begin(), transports.end(), "shm") != transports.end()) {
+    std::string why;
+    shm_lease = kairos::launch::shm::Lease::acquire({kairos::dds::parse_vendor(o.dds).value()}, why);
+    if (!shm_lease) {
+      std::fprintf(stderr, "kairos-bench: --transport shm: %s\n", why.c_str());
+      return 2;
+    }
+  }
   const std::vector<std::string> levels = parse_security(o.security);
   std::vector<std::string> discs;  // --discovery modes, interleaved per N
   {
@@ -861,26 +905,29 @@ int cmd_scale(const ScaleOptions& o_in) {
   for (int n : ns) {
     if (g_stop.load() || stop_here) break;
     double rtf_off = NAN;  // this N's plain real-time factor, when "off" is among the levels
+    for (const std::string& tr : transports)
     for (std::size_t ci = 0; ci < levels.size() * discs.size() && !g_stop.load() && !stop_here; ++ci) {
       const std::size_t li = ci / discs.size();
       const std::string& level = levels[li];
       const std::string& disc = discs[ci % discs.size()];
-      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d, security %s%s%s ...\n", o.dds.c_str(), o.mode.c_str(), n,
-                   level.c_str(), disc.empty() ? "" : ", discovery ", disc.c_str());
+      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d, transport %s, security %s%s%s ...\n", o.dds.c_str(), o.mode.c_str(), n,
+                   tr.c_str(), level.c_str(), disc.empty() ? "" : ", discovery ", disc.c_str());
       bool timed_out = false;
-      const std::string point_dir =
-          o.out + "/" + std::to_string(n) + (level == "off" ? "" : "-" + level) + (disc.empty() ? "" : "-" + disc + std::to_string(ci % discs.size()));
-      json p = scale_point(o, bin, n, point_dir, timed_out, pki.at(level), false, disc);
+      const std::string tr_suffix = tr == "udp" ? "" : "-" + tr;
+      const std::string point_dir = o.out + "/" + std::to_string(n) + tr_suffix + (level == "off" ? "" : "-" + level) +
+                                    (disc.empty() ? "" : "-" + disc + std::to_string(ci % discs.size()));
+      json p = scale_point(o, bin, n, point_dir, timed_out, pki.at(level), false, disc, tr);
+      p["transport"] = tr;
       p["security"] = level;
       p["protection_kind"] = protection_kind(pki.at(level));
       auto num = [&](const char* k) { return p[k].is_number() ? p[k].get<double>() : NAN; };
-      if (level == "off") rtf_off = num("realtime_factor");
+      if (level == "off" && tr == transports.front()) rtf_off = num("realtime_factor");
       std::fprintf(stderr,
                    "  N=%d: rtf %.2f, late %.4f, p99 age %.0f, rss/agent %.1f MB (max %.1f, anon %.1f, pss %.1f), discovery %.1f s, success %s%s\n",
                    n, num("realtime_factor"), num("late_fraction"), num("p99_age_steps"), num("rss_mb_per_agent"),
                    num("rss_mb_per_agent_max"), num("rss_anon_mb_per_agent"), num("pss_mb_per_agent"), num("discovery_s"), p["success"].get<bool>() ? "yes" : "NO",
                    timed_out ? " (TIMED OUT)" : "");
-    if (o.record && level == "off" && ci % discs.size() == 0 && !timed_out && !g_stop.load()) {
+    if (o.record && level == "off" && ci % discs.size() == 0 && tr == transports.front() && !timed_out && !g_stop.load()) {
       // Interleaved with the point above: the same N with --record (kairos-record beside the run;
       // kairos run refuses --record with --secure, so plain points only). --record-pairs P > 1:
       // P pairs in all, record then plain again, each ratio against the plain run just before it
@@ -891,12 +938,12 @@ int cmd_scale(const ScaleOptions& o_in) {
       for (int j = 0; j < o.record_pairs && !g_stop.load(); ++j) {
         if (j > 0) {
           bool t = false;
-          const json q = scale_point(o, bin, n, o.out + "/" + std::to_string(n) + "-plain" + std::to_string(j), t, "", false, disc);
+          const json q = scale_point(o, bin, n, o.out + "/" + std::to_string(n) + "-plain" + std::to_string(j), t, "", false, disc, tr);
           rtf_plain = q["realtime_factor"].is_number() ? q["realtime_factor"].get<double>() : NAN;
         }
         bool rec_timed_out = false;
         const std::string rdir = o.out + "/" + std::to_string(n) + "-record" + (j > 0 ? std::to_string(j) : "");
-        json r = scale_point(o, bin, n, rdir, rec_timed_out, "", true, disc);
+        json r = scale_point(o, bin, n, rdir, rec_timed_out, "", true, disc, tr);
         struct stat st{};
         const double mb = ::stat((rdir + "/run.mcap").c_str(), &st) == 0 ? static_cast<double>(st.st_size) / 1e6 : NAN;
         const double vs = num("sim_s") * n;
@@ -928,7 +975,8 @@ int cmd_scale(const ScaleOptions& o_in) {
         const long period_us = o.mode == "realtime" ? std::lround(1000.0 / o.rate) : 0;  // dt 1 ms
         std::fprintf(stderr, "kairos-bench scale %s: N=%d raw %s baseline (%ld steps)...\n", o.dds.c_str(), n,
                      o.mode.c_str(), steps);
-        const json r = raw_baseline(o.dds, bin, n, steps, period_us, o.point_timeout_s, o.out + "/" + std::to_string(n) + "/raw");
+        const json r = raw_baseline(o.dds, bin, n, steps, period_us, o.point_timeout_s,
+                                    o.out + "/" + std::to_string(n) + "/raw" + tr_suffix, tr);
         p["raw"] = r;
         if (period_us > 0 && r.contains("late_fraction") && r["late_fraction"].is_number()) {
           p["raw_late_fraction"] = r["late_fraction"];
@@ -954,7 +1002,7 @@ int cmd_scale(const ScaleOptions& o_in) {
       }
     }
     for (json& q : all)  // each protected level of this N against the plain run
-      if (q["agents"] == n && q["security"] != "off" && std::isfinite(rtf_off) && rtf_off > 0 &&
+      if (q["agents"] == n && q["security"] != "off" && q["transport"] == transports.front() && std::isfinite(rtf_off) && rtf_off > 0 &&
           q["realtime_factor"].is_number()) {
         q["rtf_ratio_over_off"] = q["realtime_factor"].get<double>() / rtf_off;
         std::fprintf(stderr, "  N=%d %s: rtf / plain rtf %.2f\n", n, q["security"].get<std::string>().c_str(),
@@ -999,6 +1047,9 @@ int main(int argc, char** argv) {
                  "(default: kairos run's default)");
   sc->add_option("--record-pairs", so.record_pairs, "--record: this many (record, plain) pairs per N, alternating; record_rtf_ratio is the median of the pairs' ratios (default 1)")
       ->check(CLI::Range(1, 50));
+  sc->add_option("--transport", so.transport,
+                 "comma-separated same-host data paths, udp and/or shm (node --transport; default udp): each N, and "
+                 "its --raw baseline, at every one");
   sc->add_flag("--raw", so.raw, "after each N also run the bare prototype in the same mode (vendor API, N pong processes)");
   sc->add_option("--point-timeout-s", so.point_timeout_s, "stop at the first N whose run exceeds this [s] (default 900: Fast DDS needs ~330 s for N = 64 on 2 cores)")
       ->check(CLI::PositiveNumber);

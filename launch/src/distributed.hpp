@@ -8,6 +8,7 @@
 #include <string>
 
 #include "inprocess.hpp"
+#include "kairos/dds/transport.hpp"
 
 namespace kairos::launch {
 
@@ -30,7 +31,14 @@ struct DistributedOptions {
   std::string secure_dir;        ///< --secure DIR (absolute): DDS Security for every process
   std::string discovery = "auto";  ///< --discovery auto|multicast|peers (discovery_plan.hpp)
   std::string peers;             ///< --peers A,B: the run's hosts for peers discovery ("" = this host)
+  std::string transport;         ///< --transport udp|shm ("" = kDefaultTransport, falling back to udp)
 };
+
+/// What `kairos run` uses without --transport (bench/FINDINGS.md "Shared memory").
+constexpr dds::Transport kDefaultTransport = dds::Transport::Udp;
+inline const char* launch_transport_default_text() {
+  return kDefaultTransport == dds::Transport::Shm ? "shm, else udp when RouDi cannot start" : "udp";
+}
 
 /// Parses "--only sim,planner,agents=0-3,agents=5" into the options; returns
 /// an error message ("" when fine).

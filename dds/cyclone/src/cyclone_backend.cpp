@@ -16,12 +16,13 @@
 //    group, which every participant of the host has joined, so each agent
 //    receives and drops every vehicle's states and commands (O(N^2) work;
 //    bench/FINDINGS.md "Recording overhead"),
-//  - never enables iceoryx shared memory (it blocks/aborts without iox-roudi),
+//  - enables iceoryx shared memory only with --transport shm (shm_config()),
 //  - with KAIROS_DISCOVERY_INDEX/_PEERS (kairos run --discovery peers): a fixed
 //    participant index, multicast off, SPDP to the listed peers only
 //    (kairos/dds/discovery.hpp).
 // With CYCLONEDDS_URI set, Cyclone reads the user's configuration unchanged.
 #include <dds/dds.h>
+#include <dds/ddsc/dds_loan_api.h>
 
 #include <atomic>
 #include <cstdlib>
@@ -34,6 +35,7 @@
 #include "cyclone_convert.hpp"
 #include "kairos/dds/backend.hpp"
 #include "kairos/dds/discovery.hpp"
+#include "kairos/dds/transport.hpp"
 
 namespace kairos::dds::cyclone {
 namespace {
@@ -123,6 +125,32 @@ union AnySample {
   kairos_msg_TargetFix f;
 };
 
+// ---- transport ----------------------------------------------------------
+// --transport shm: the domain attaches to the host's RouDi, and the hot path
+// (State, Command) uses iceoryx for peers on this host: Cyclone 0.10 accepts
+// an endpoint on iceoryx when it is keep-last, volatile or transient-local,
+// automatic liveliness, infinite deadline, of a fixed-size type (Status has
+// manual liveliness: never). The Prefix names the domain's iceoryx services,
+// so runs on other domains sharing the RouDi never see each other's samples.
+std::string shm_config(int domain_id) {
+  if (transport() != Transport::Shm) return "";
+  return "<SharedMemory><Enable>true</Enable><Prefix>" + shm_service(domain_id) +
+         "</Prefix><LogLevel>warn</LogLevel></SharedMemory>";
+}
+
+// Plan and Swarm stay on the network path. DDS reports a match before
+// iceoryx has connected the subscriber (RouDi connects ports in its own
+// loop), so a sample written once right after the match can be lost: the
+// sim's initial swarm state was (the planner timed out at N = 16), while the
+// sim re-sends an unanswered state and the agents answer every state. And
+// iceoryx keeps a transient-local history per writer, not per instance: a
+// late-joining agent got only the last vehicle's plan. Ignoring samples of the
+// own participant makes an endpoint ineligible and changes nothing for kairos:
+// no process both writes and reads plans or swarm states on one participant.
+void keep_off_iceoryx(dds_qos_t* q) {
+  if (transport() == Transport::Shm) dds_qset_ignorelocal(q, DDS_IGNORELOCAL_PARTICIPANT);
+}
+
 // ---- QoS ------------------------------------------------------------------
 struct Qos {
   dds_qos_t* q;
@@ -142,6 +170,7 @@ struct Qos {
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
     dds_qset_liveliness(q, s.liveliness_manual ? DDS_LIVELINESS_MANUAL_BY_TOPIC : DDS_LIVELINESS_AUTOMATIC,
                         s.liveliness_lease_ns > 0 ? static_cast<dds_duration_t>(s.liveliness_lease_ns) : DDS_INFINITY);
+    if (p == QosProfile::Plan || p == QosProfile::Swarm) keep_off_iceoryx(q);
   }
   ~Qos() { dds_delete_qos(q); }
   Qos(const Qos&) = delete;
@@ -200,7 +229,8 @@ std::string default_config(int domain_id) {
          // 100 ms max_blocking_time whenever that reader lagged (N = 16 real
          // time: every agent lost at step 0; bench/FINDINGS.md).
          "<Watermarks><WhcHigh>500kB</WhcHigh><WhcHighInit>500kB</WhcHighInit><WhcAdaptive>false</WhcAdaptive></Watermarks>"
-         "</Internal>"
+         "</Internal>" +
+         shm_config(domain_id) +
          "</Domain></CycloneDDS>";
 }
 
@@ -211,6 +241,9 @@ std::shared_ptr<Domain> acquire_domain(int domain_id) {
   static std::map<int, std::weak_ptr<Domain>> domains;
   std::lock_guard<std::mutex> lock(mu);
   if (auto d = domains[domain_id].lock()) return d;
+  if (transport() == Transport::Shm && !roudi_running())
+    throw Error("cyclone: --transport shm needs iceoryx's RouDi and none is running (kairos run starts one; "
+                "or start iox-roudi, or use --transport udp)");
   auto d = std::make_shared<Domain>();
   const std::string cfg = default_config(domain_id);
   d->handle = dds_create_domain(static_cast<dds_domainid_t>(domain_id), cfg.c_str());
@@ -243,12 +276,21 @@ class CycloneWriter final : public backend::WriterImpl {
     wr_.h = dds_create_writer(pp, topic_.h, q.q, nullptr);
     if (wr_.h < 0) fail("dds_create_writer on topic '" + topic + "'", wr_.h);
     topic_name_ = topic;
+    loan_ = dds_is_loan_available(wr_.h);  // on iceoryx (--transport shm)
   }
   ~CycloneWriter() override {
     if (wr_.h > 0) dds_delete(wr_.h);
     wr_.h = 0;
   }
   void write(const void* sample) override {
+    void* chunk = nullptr;
+    if (loan_ && dds_loan_sample(wr_.h, &chunk) == DDS_RETCODE_OK) {
+      // Converted straight into the iceoryx chunk, which dds_write publishes without a copy.
+      ops_.to(sample, chunk);
+      const dds_return_t rc = dds_write(wr_.h, chunk);
+      if (rc != DDS_RETCODE_OK) fail("dds_write (loaned) on topic '" + topic_name_ + "'", rc);
+      return;
+    }
     AnySample c;
     ops_.to(sample, &c);
     const dds_return_t rc = dds_write(wr_.h, &c);
@@ -269,6 +311,7 @@ class CycloneWriter final : public backend::WriterImpl {
   Entity topic_;  // declared first: deleted after the writer
   Entity wr_;
   std::string topic_name_;
+  bool loan_ = false;
 };
 
 // ---- reader -------------------------------------------------------------
