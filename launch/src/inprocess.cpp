@@ -78,7 +78,9 @@ int run_inprocess(const scenario::Scenario& s, const RunOptions& o, const std::a
   world::World world(scenario::world_config(s, initial, rs.seed));
   std::vector<agent::Pilot> pilots;
   pilots.reserve(rs.agents);
-  for (const auto& vp : plans.vehicles) pilots.emplace_back(s.controller, vp);
+  // The pilots stretch a re-plan's transition by the planner's own envelope.
+  const agent::ReplanLimits limits{s.catch_mission.accel_max_mps2};
+  for (const auto& vp : plans.vehicles) pilots.emplace_back(s.controller, vp, limits);
 
   record::RecorderOptions ro;
   ro.csv_path = o.out_dir + "/trajectory.csv";

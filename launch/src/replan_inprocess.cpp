@@ -10,9 +10,13 @@ InprocessReplan::InprocessReplan(const scenario::Scenario& s, std::size_t n, con
                                  record::Recorder& recorder, const std::string& out_dir)
     : recorder_(recorder) {
   if (!s.replans()) return;
-  planner_.emplace(scenario::replanner_config(s), n);
+  planner_.emplace(scenario::replanner_config(s), n, scenario::joining_ids(s, n));
   for (const scenario::Fault& f : scenario::faults_for(s, n))
     faults_.emplace_back(static_cast<std::uint64_t>(std::llround(f.lost_at_s / s.dt_s)), f.vehicle);
+  for (const scenario::Join& j : scenario::joins_for(s, n))
+    joins_.emplace_back(static_cast<std::uint64_t>(std::llround(j.at_s / s.dt_s)), j.vehicle);
+  t_b_s_ = s.catch_mission.t_b_s;
+  accel_max_mps2_ = s.catch_mission.accel_max_mps2;
   if (s.target.moving()) recorder_.follow_target(s.catch_mission.target_w);
   positions_.resize(n);
   if (out_dir.empty()) return;
@@ -20,11 +24,14 @@ InprocessReplan::InprocessReplan(const scenario::Scenario& s, std::size_t n, con
   revisions_csv_ = std::fopen((out_dir + "/revisions.csv").c_str(), "w");
   if (!target_csv_ || !revisions_csv_) throw std::runtime_error("cannot write target.csv / revisions.csv in " + out_dir);
   std::fputs("step,t_s,true_x,true_y,true_z,fix_x,fix_y,fix_z,est_x,est_y,est_z\n", target_csv_);
-  std::fputs("step,t_s,plan_id,vehicle,contact_x,contact_y,contact_z,target_x,target_y,target_z,late\n", revisions_csv_);
+  std::fputs("step,t_s,plan_id,vehicle,contact_x,contact_y,contact_z,target_x,target_y,target_z,late,meeting_t_s\n",
+             revisions_csv_);
+  // The team's first plan; a joiner's standby plan has no contact point.
   for (const plan::VehiclePlan& vp : initial.vehicles)
-    std::fprintf(revisions_csv_, "0,0,%u,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,0\n", vp.plan_id, vp.vehicle_id, vp.contact_w.x(),
-                 vp.contact_w.y(), vp.contact_w.z(), s.catch_mission.target_w.x(), s.catch_mission.target_w.y(),
-                 s.catch_mission.target_w.z());
+    if (planner_->present(vp.vehicle_id))
+      std::fprintf(revisions_csv_, "0,0,%u,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,0,%.9g\n", vp.plan_id, vp.vehicle_id,
+                   vp.contact_w.x(), vp.contact_w.y(), vp.contact_w.z(), s.catch_mission.target_w.x(),
+                   s.catch_mission.target_w.y(), s.catch_mission.target_w.z(), vp.phases.front().t_tbg_end_s);
 }
 
 InprocessReplan::~InprocessReplan() {
@@ -40,6 +47,12 @@ void InprocessReplan::step(std::uint64_t k, world::World& world, std::vector<age
       world.stop_motors(id);
       recorder_.remove(id);
       planner_->remove(id);
+    }
+  for (const auto& [at, id] : joins_)
+    if (at == k) {
+      recorder_.join(id, t);
+      planner_->add(id);
+      std::fprintf(stderr, "kairos: t = %.3f s: vehicle %u joins the team\n", t, id);
     }
   const Eigen::Vector3d& truth_target = world.target().position();
   recorder_.target_at(truth_target);
@@ -57,17 +70,22 @@ void InprocessReplan::step(std::uint64_t k, world::World& world, std::vector<age
   const auto& measured = world.measured();
   for (const plan::VehiclePlan& vp : rev.plans) {
     const std::uint32_t id = vp.vehicle_id;
-    if (revisions_csv_) {
-      const bool late = std::find(rev.late_ids.begin(), rev.late_ids.end(), id) != rev.late_ids.end();
-      std::fprintf(revisions_csv_, "%llu,%.9g,%u,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", static_cast<unsigned long long>(k), t,
-                   vp.plan_id, id, vp.contact_w.x(), vp.contact_w.y(), vp.contact_w.z(), rev.target_w.x(), rev.target_w.y(),
-                   rev.target_w.z(), late ? 1 : 0);
-    }
+    const bool late = std::find(rev.late_ids.begin(), rev.late_ids.end(), id) != rev.late_ids.end();
+    if (revisions_csv_)
+      std::fprintf(revisions_csv_, "%llu,%.9g,%u,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g\n",
+                   static_cast<unsigned long long>(k), t, vp.plan_id, id, vp.contact_w.x(), vp.contact_w.y(),
+                   vp.contact_w.z(), rev.target_w.x(), rev.target_w.y(), rev.target_w.z(), late ? 1 : 0,
+                   vp.phases.front().t_tbg_end_s);
     recorder_.revise(id, vp, rev.target_w, 0.0);
+    recorder_.set_late(id, late);
     pilots[id].replan(t, measured[id], vp);
   }
-  for (std::uint32_t id : rev.late_ids)
-    std::fprintf(stderr, "kairos: plan %u: vehicle %u cannot reach its contact point by t_b; it meets later\n", rev.plan_id, id);
+  for (const plan::VehiclePlan& vp : rev.plans)
+    if (std::find(rev.late_ids.begin(), rev.late_ids.end(), vp.vehicle_id) != rev.late_ids.end())
+      std::fprintf(stderr,
+                   "kairos: plan %u: vehicle %u cannot reach its contact point by t_b = %.3f s within %.3g m/s^2; "
+                   "next feasible meeting at t = %.3f s\n",
+                   rev.plan_id, vp.vehicle_id, t_b_s_, accel_max_mps2_, vp.phases.front().t_tbg_end_s);
   if (!rev.separation_ok)
     std::fprintf(stderr, "kairos: plan %u: planned separation %.3f m below the safety distance\n", rev.plan_id,
                  rev.planned_min_separation_m);

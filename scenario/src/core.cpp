@@ -72,7 +72,9 @@ std::uint64_t Core::replan_every_steps() const {
   return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / (replan.rate_hz * dt_s))));
 }
 
-bool Core::replans() const { return mission == MissionType::kCatch && (target.moving() || !faults.empty()); }
+bool Core::replans() const {
+  return mission == MissionType::kCatch && (target.moving() || !faults.empty() || !joins.empty());
+}
 
 namespace detail {
 
@@ -184,6 +186,23 @@ void parse_document(const std::string& text, const std::string& name, Core& s,
     s.faults.push_back(ft);
   }
 
+  for (Section j : top.list("joins")) {
+    if (s.mission != MissionType::kCatch) j.fail("vehicle", "joins are re-planned in catch missions only; remove the joins section");
+    Join jn;
+    jn.vehicle = static_cast<std::uint32_t>(j.integer("vehicle", 0, 0, 99999));
+    const double t0 = s.catch_mission.t0_s, tb = s.catch_mission.t_b_s;
+    jn.at_s = j.number("at_s", t0, t0, tb);
+    if (!(jn.at_s > t0)) j.fail("at_s", "a vehicle joining at t0 is in the team from the start; remove it from joins or join later");
+    if (!(jn.at_s < tb)) j.fail("at_s", "the catch is over at t_b; join before mission.t_b_s");
+    for (const Join& o : s.joins)
+      if (o.vehicle == jn.vehicle) j.fail("vehicle", "vehicle " + std::to_string(jn.vehicle) + " joins twice; keep one entry");
+    for (const Fault& f : s.faults)
+      if (f.vehicle == jn.vehicle)
+        j.fail("vehicle", "vehicle " + std::to_string(jn.vehicle) + " is also lost in faults; a vehicle either joins or is lost");
+    j.finish();
+    s.joins.push_back(jn);
+  }
+
   for (Section v : top.list("vehicles")) {
     InitialCondition ic;
     ic.position_w_m = v.vec3("position_w_m", ic.position_w_m);
@@ -288,12 +307,29 @@ std::vector<Fault> faults_for(const Core& s, std::size_t n) {
   return s.faults;
 }
 
+std::vector<Join> joins_for(const Core& s, std::size_t n) {
+  for (const Join& j : s.joins)
+    if (j.vehicle >= n)
+      throw ScenarioError(s.path + ": joins: vehicle " + std::to_string(j.vehicle) + " does not exist in a run of " +
+                          std::to_string(n) + " vehicles; run more agents or lower the id");
+  if (!s.joins.empty() && s.joins.size() >= n)
+    throw ScenarioError(s.path + ": joins: every one of the " + std::to_string(n) +
+                        " vehicles joins late; at least one must fly the catch from t0 (run more agents)");
+  return s.joins;
+}
+
+std::vector<std::uint32_t> joining_ids(const Core& s, std::size_t n) {
+  std::vector<std::uint32_t> ids;
+  for (const Join& j : joins_for(s, n)) ids.push_back(j.vehicle);
+  return ids;
+}
+
 plan::PlanResult make_plans(const Core& s, const std::vector<core::VehicleState>& initial) {
   try {
     if (s.mission == MissionType::kCatch) {
       std::vector<Eigen::Vector3d> starts;
       for (const auto& x : initial) starts.push_back(x.p_w);
-      return plan::plan_catch(s.catch_mission, starts);
+      return plan::plan_catch(s.catch_mission, starts, joining_ids(s, initial.size()));
     }
     return plan::plan_track(s.track_mission, initial.size());
   } catch (const std::invalid_argument& e) {

@@ -8,6 +8,19 @@ namespace kairos::scenario {
 
 namespace detail {
 
+void check_replan_envelope(const SimScenario& s, double thrust_max_n, const std::string& whose) {
+  // The re-plan's reference accelerates at most accel_max_mps2 (plan::min_tbg_window_s);
+  // flown straight up that takes m (g + a) of thrust, the most any direction takes.
+  if (!s.replans()) return;
+  const double a = s.catch_mission.accel_max_mps2, m = s.airframe.mass_kg;
+  const double need_n = m * (core::kGravity + a);
+  if (need_n <= thrust_max_n) return;
+  throw ScenarioError(s.path + ": mission.replan.accel_max_mps2: " + std::to_string(a) + " m/s^2 needs m (g + a) = " +
+                      std::to_string(need_n) + " N of thrust at " + std::to_string(m) + " kg, more than " + whose + " = " +
+                      std::to_string(thrust_max_n) + " N; lower it to at most " +
+                      std::to_string(thrust_max_n / m - core::kGravity) + " m/s^2");
+}
+
 void parse_sim_sections(Section& top, SimScenario& s) {
   Section af = top.section("airframe");
   s.airframe.mass_kg = af.positive("mass_kg", s.airframe.mass_kg);
@@ -28,6 +41,7 @@ void parse_sim_sections(Section& top, SimScenario& s) {
   lim.finish();
   s.airframe.motor_time_constant_s = af.number("motor_time_constant_s", 0.0, 0.0, 1.0);
   af.finish();
+  if (s.airframe.limits_enabled) check_replan_envelope(s, s.airframe.thrust_max_n, "airframe.limits.thrust_max_n");
 
   Section dist = top.section("disturbance");
   s.disturbance.start_s = dist.number("start_s", s.disturbance.start_s, 0.0);

@@ -66,5 +66,8 @@ void parse_document(const std::string& yaml_text, const std::string& name, Core&
 /// The view sections (sim.cpp, agent.cpp), shared with the whole-file parse.
 void parse_sim_sections(Section& top, SimScenario& s);
 void parse_controller_section(Section& top, control::ControllerConfig& c);
+/// A running catch's mission.replan.accel_max_mps2 within `thrust_max_n`
+/// (named `whose` in the message) for the airframe's mass; throws ScenarioError.
+void check_replan_envelope(const SimScenario& s, double thrust_max_n, const std::string& whose);
 
 }  // namespace kairos::scenario::detail

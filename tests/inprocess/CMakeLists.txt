@@ -36,3 +36,13 @@ target_compile_definitions(test_replan_runs PRIVATE KAIROS_BIN="$<TARGET_FILE:ka
 add_dependencies(test_replan_runs kairos)
 kairos_warnings(test_replan_runs)
 gtest_discover_tests(test_replan_runs PROPERTIES LABELS "inprocess" TIMEOUT ${_timeout_300})
+# Late joiners (issue #16): catch-join.yaml, a join too late for the joiner's
+# reach, and a sweep of the join time over its accepted range.
+add_executable(test_join_runs test_join_runs.cpp)
+target_link_libraries(test_join_runs PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_join_runs PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_join_runs PRIVATE KAIROS_BIN="$<TARGET_FILE:kairos>"
+                           KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(test_join_runs kairos)
+kairos_warnings(test_join_runs)
+gtest_discover_tests(test_join_runs PROPERTIES LABELS "inprocess" TIMEOUT ${_timeout_300})

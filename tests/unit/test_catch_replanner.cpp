@@ -3,6 +3,7 @@
 // assignment from the current positions, a higher plan_id), and team changes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "kairos/plan/catch_replanner.hpp"
@@ -106,9 +107,10 @@ TEST(CatchReplanner, AJoinerThatCannotMakeTbGetsALaterMeeting) {
   EXPECT_EQ(r.late_ids[0], 2u);
   const VehiclePlan& joiner = r.plans[2];
   EXPECT_GT(joiner.phases.front().t_tbg_end_s, 5.0);
-  // The next feasible meeting: exactly the shortest window for its distance.
+  // The next feasible meeting: the shortest window for its distance, rounded
+  // up to the next control step.
   const double d = (joiner.contact_w - Eigen::Vector3d(-9, 1, 1)).norm();
-  EXPECT_NEAR(joiner.phases.front().t_tbg_end_s, 3.0 + min_tbg_window_s(d, 2.0), 1e-12);
+  EXPECT_NEAR(joiner.phases.front().t_tbg_end_s, std::ceil((3.0 + min_tbg_window_s(d, 2.0)) * 1e3) * 1e-3, 1e-12);
   for (std::size_t i = 0; i < 2; ++i) EXPECT_DOUBLE_EQ(r.plans[i].phases.front().t_tbg_end_s, 5.0);
 }
 
@@ -116,4 +118,136 @@ TEST(CatchReplanner, NoVehicleLeftIsAnError) {
   CatchReplanner p(config(), 1);
   p.remove(0);
   EXPECT_THROW(p.replan(10, {{0, 0, 0}}), std::invalid_argument);
+}
+
+// ---- Late joiners (issue #16): out of the team until add(), then a
+// revision that re-spaces the ring for everyone present; a joiner out of
+// reach of its slot by t_b within accel_max_mps2 is told (late_ids) and meets
+// at the earliest time its envelope allows.
+
+TEST(CatchReplanner, AVehicleJoiningLaterIsOutOfTheTeamUntilItJoins) {
+  CatchReplanner p(config(), 4, {3});
+  EXPECT_FALSE(p.present(3));
+  EXPECT_TRUE(p.present(2));
+  EXPECT_FALSE(p.due(1));  // being out from the start is no team change
+  p.add(3);
+  EXPECT_TRUE(p.present(3));
+  EXPECT_TRUE(p.due(1000));
+  const Revision r = p.replan(1000, four_starts());
+  ASSERT_EQ(r.plans.size(), 4u);
+  EXPECT_EQ(r.plans[3].vehicle_id, 3u);
+  // Four slots 90 degrees apart on the ring grown for 1.5 x 0.3 m chords.
+  const double radius = 0.45 / (2.0 * std::sin(3.14159265358979 / 4.0));
+  for (const VehiclePlan& vp : r.plans) EXPECT_NEAR((vp.contact_w - Eigen::Vector3d(1, 1, 1)).norm(), radius, 1e-12);
+  EXPECT_TRUE(r.late_ids.empty());  // 2 m or less to go in 4 s
+  for (const VehiclePlan& vp : r.plans) EXPECT_DOUBLE_EQ(vp.phases.front().t_tbg_end_s, 5.0);
+  EXPECT_THROW(CatchReplanner(config(), 4, {4}), std::invalid_argument);
+}
+
+TEST(CatchReplanner, AJoinerIsLateExactlyWhenItsEnvelopeCannotMakeTbAndItsMeetingFallsOnAStep) {
+  // Team of three near their slots, the joiner 3 m out: it needs
+  // min_tbg_window_s(~3 m, 4) ~ 2.1 s, so joins after ~2.9 s are late; the
+  // team's 0.16-0.06 m to its re-spaced slots takes < 0.5 s (joins to 4.4 s).
+  const std::vector<Eigen::Vector3d> at{{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+  bool was_late = false;
+  for (std::uint64_t k = 100; k <= 4400; k += 100) {
+    CatchReplanner p(config(), 4, {3});
+    p.add(3);
+    const Revision r = p.replan(k, at);
+    const double t = static_cast<double>(k) * 1e-3;
+    const VehiclePlan& joiner = r.plans[3];
+    const double earliest = t + min_tbg_window_s((joiner.contact_w - at[3]).norm(), 4.0);
+    const bool late = std::find(r.late_ids.begin(), r.late_ids.end(), 3u) != r.late_ids.end();
+    EXPECT_EQ(late, earliest > 5.0) << "t_join " << t;
+    EXPECT_EQ(p.late(3), late);
+    const double meet = joiner.phases.front().t_tbg_end_s;
+    if (late) {
+      EXPECT_GE(meet, earliest);  // never earlier than the envelope allows
+      EXPECT_LT(meet, earliest + 1e-3);
+      EXPECT_NEAR(meet * 1000.0, std::round(meet * 1000.0), 1e-6);  // on a control step
+    } else {
+      EXPECT_DOUBLE_EQ(meet, 5.0);
+    }
+    EXPECT_FALSE(was_late && !late) << "joining later made it on time at t_join " << t;
+    was_late = was_late || late;
+    // The team is near its slots: on time whatever the joiner does.
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(r.plans[i].phases.front().t_tbg_end_s, 5.0);
+  }
+  EXPECT_TRUE(was_late);
+}
+
+TEST(CatchReplanner, TheJoinersReferenceStaysWithinTheAccelerationBoundItWasPlannedFor) {
+  // The transition a pilot flies from rest onto the late meeting (Pilot::replan:
+  // transition_onto over [t_join, t_meet]) peaks at accel_max_mps2, not above.
+  CatchReplanner p(config(), 4, {3});
+  p.add(3);
+  const std::vector<Eigen::Vector3d> at{{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+  const Revision r = p.replan(4000, at);
+  ASSERT_EQ(r.late_ids.size(), 1u);
+  const Phase& ph = r.plans[3].phases.front();
+  RefSample from;
+  from.p_w = at[3];
+  const Transition tr = transition_onto(ph.orbit, ph.t_start_s, ph.t_tbg_end_s, from);
+  double peak = 0.0;
+  for (double t = ph.t_start_s; t <= ph.t_tbg_end_s; t += 1e-4) peak = std::max(peak, sample(ph.orbit, tr, t).a_w.norm());
+  EXPECT_LE(peak, 4.0 + 1e-9);
+  EXPECT_GE(peak, 4.0 * 0.99);  // and uses it: the meeting is the earliest
+}
+
+TEST(CatchReplanner, ALateJoinerStaysLateThroughALaterTimedRevision) {
+  CatchReplanner p(config(), 4, {3});
+  p.add(3);
+  const std::vector<Eigen::Vector3d> at{{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+  const Revision join = p.replan(4000, at);
+  ASSERT_EQ(join.late_ids.size(), 1u);
+  ASSERT_TRUE(p.due(4400));  // timed, before the freeze
+  std::vector<Eigen::Vector3d> later = at;
+  later[3] = Eigen::Vector3d(3.5, 1, 1);
+  const Revision timed = p.replan(4400, later);
+  ASSERT_EQ(timed.late_ids.size(), 1u);
+  EXPECT_EQ(timed.late_ids[0], 3u);
+  EXPECT_GT(timed.plans[3].phases.front().t_tbg_end_s, 5.0);  // not pulled back to t_b
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(timed.plans[i].phases.front().t_tbg_end_s, 5.0);
+}
+
+TEST(CatchReplanner, ALateJoinersCircleSlotKeepsItsPlaceAmongTheOthers) {
+  // Circle slots turn together from t_b, so the late joiner's is 90 degrees
+  // from its neighbours' at any time after everyone's second window.
+  CatchReplanner p(config(), 4, {3});
+  p.add(3);
+  const std::vector<Eigen::Vector3d> at{{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+  const Revision r = p.replan(4000, at);
+  ASSERT_EQ(r.late_ids.size(), 1u);
+  const double t = 12.0;
+  std::vector<Eigen::Vector3d> q;
+  for (const VehiclePlan& vp : r.plans) {
+    ASSERT_EQ(vp.phases.size(), 2u);
+    q.push_back(sample(vp.phases[1].orbit, t).p_w);
+  }
+  double closest = 1e9;
+  for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t j = i + 1; j < 4; ++j) closest = std::min(closest, (q[i] - q[j]).norm());
+  EXPECT_NEAR(closest, 0.5 * std::sqrt(2.0), 1e-9);  // the circle's 90-degree chord
+}
+
+TEST(CatchPlan, VehiclesJoiningLaterHoverAtTheirStartOutsideTheTeamsRing) {
+  CatchMission m;
+  m.target_w = Eigen::Vector3d(1, 1, 1);
+  const PlanResult r = plan_catch(m, four_starts(), {1});
+  ASSERT_EQ(r.vehicles.size(), 4u);
+  // A three-slot ring for vehicles 0, 2, 3.
+  EXPECT_NEAR(r.ring_radius_m, 0.45 / (2.0 * std::sin(3.14159265358979 / 3.0)), 1e-12);
+  for (std::uint32_t id : {0u, 2u, 3u}) {
+    EXPECT_EQ(r.vehicles[id].vehicle_id, id);
+    EXPECT_NEAR((r.vehicles[id].contact_w - m.target_w).norm(), r.ring_radius_m, 1e-12);
+  }
+  const VehiclePlan& standby = r.vehicles[1];
+  EXPECT_EQ(standby.vehicle_id, 1u);
+  ASSERT_EQ(standby.phases.size(), 1u);
+  EXPECT_EQ(sample(standby.phases[0].orbit, 3.0).p_w, four_starts()[1]);  // holds its start
+  EXPECT_EQ(sample(standby.phases[0].orbit, 3.0).v_w, Eigen::Vector3d::Zero());
+  EXPECT_DOUBLE_EQ(standby.phases[0].t_start_s, m.t0_s);  // the mission's TBG window
+  EXPECT_DOUBLE_EQ(standby.phases[0].t_tbg_end_s, m.t_b_s);
+  EXPECT_THROW(plan_catch(m, four_starts(), {0, 1, 2, 3}), std::invalid_argument);
+  EXPECT_THROW(plan_catch(m, four_starts(), {4}), std::invalid_argument);
 }

@@ -68,6 +68,9 @@ record::VehicleMetrics vehicle_sample(std::uint32_t id) {
   v.lost = id == 1;
   v.lost_reason = id == 1 ? "agent process exited" : "";
   v.lost_at_s = id == 1 ? 6.5 : -1.0;
+  v.joined_at_s = id == 1 ? 1.25 : -1.0;
+  v.late = id == 1;
+  v.meeting_t_s = 5.0 + 0.25 * id;
   return v;
 }
 
@@ -91,7 +94,8 @@ const std::set<std::string> kVehicleKeys = {
     "id", "initial_error_m", "arrival_error_m", "arrival_ratio", "arrival_attitude_error_deg",
     "rms_error_after_tb_m", "max_error_after_tb_m", "thrust_min_n", "thrust_max_n", "max_tilt_deg", "full_flips",
     "takeoff_drop_m", "diverged", "late_commands", "missing_commands", "rejected_commands", "foreign_commands", "lost", "lost_reason",
-    "lost_at_s", "plan_revisions", "replan_latency_max_s", "removed", "states_published"};
+    "lost_at_s", "plan_revisions", "replan_latency_max_s", "removed", "states_published", "joined_at_s", "late",
+    "meeting_t_s"};
 
 std::set<std::string> keys(const nlohmann::json& o) {
   std::set<std::string> k;
@@ -167,6 +171,16 @@ TEST(MetricsJson, VehicleFieldsCarryTheirSourceValuesInOrder) {
   }
   EXPECT_TRUE(j["vehicles"][0]["lost_at_s"].is_null());  // not lost: no time
   EXPECT_EQ(j["vehicles"][1]["lost_at_s"].get<double>(), 6.5);
+}
+
+TEST(MetricsJson, AJoinersTimeLateFlagAndMeetingAreWrittenAndTheTeamsJoinTimeIsNull) {
+  const auto j = write_and_read(info_sample(), metrics_sample(), "join");
+  EXPECT_TRUE(j["vehicles"][0]["joined_at_s"].is_null());  // in the team from the start
+  EXPECT_EQ(j["vehicles"][1]["joined_at_s"].get<double>(), 1.25);
+  EXPECT_EQ(j["vehicles"][0]["late"], false);
+  EXPECT_EQ(j["vehicles"][1]["late"], true);
+  EXPECT_EQ(j["vehicles"][0]["meeting_t_s"].get<double>(), 5.0);
+  EXPECT_EQ(j["vehicles"][1]["meeting_t_s"].get<double>(), 5.25);
 }
 
 TEST(MetricsJson, UnmeasuredFiguresAreNullAndDerivedOnesGuardTheirDivisor) {

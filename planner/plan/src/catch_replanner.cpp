@@ -2,12 +2,17 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace kairos::plan {
 
-CatchReplanner::CatchReplanner(const ReplannerConfig& config, std::size_t n)
-    : config_(config), estimator_(config.estimator), present_(n, 1) {
+CatchReplanner::CatchReplanner(const ReplannerConfig& config, std::size_t n, const std::vector<std::uint32_t>& joining_later)
+    : config_(config), estimator_(config.estimator), present_(n, 1), late_(n, 0) {
   if (!(config.dt_s > 0.0)) throw std::invalid_argument("replanner: dt must be positive");
+  for (std::uint32_t id : joining_later) {
+    if (id >= n) throw std::invalid_argument("replanner: joining vehicle " + std::to_string(id) + " does not exist");
+    present_[id] = 0;
+  }
 }
 
 void CatchReplanner::remove(std::uint32_t id) {
@@ -45,10 +50,14 @@ Revision CatchReplanner::replan(std::uint64_t k, const std::vector<Eigen::Vector
   // Only a joiner's revision may move a meeting: the team already flying was
   // planned for t_b and a timed or loss revision keeps it for everyone.
   at.move_infeasible = joined_;
+  at.step_s = config_.dt_s;
   for (std::uint32_t id = 0; id < present_.size(); ++id)
     if (present_[id]) {
       at.ids.push_back(id);
       at.positions_w.push_back(positions_by_id[id]);
+      // A late vehicle stays late: a timed revision must not pull its
+      // meeting back to a t_b it cannot make.
+      at.already_late.push_back(late_[id]);
     }
   if (at.ids.empty()) throw std::invalid_argument("replanner: no vehicle left to plan for");
   // After t_b the meeting is over: a re-plan then keeps t_b in the past and
@@ -65,6 +74,7 @@ Revision CatchReplanner::replan(std::uint64_t k, const std::vector<Eigen::Vector
   rev.separation_ok = at.ids.size() < 2 || r.plans.planned_min_separation_m >= config_.mission.safety_distance_m;
   for (std::size_t i = 0; i < at.ids.size(); ++i) {
     r.plans.vehicles[i].plan_id = plan_id_;
+    late_[at.ids[i]] = r.late_meeting[i];
     if (r.late_meeting[i]) rev.late_ids.push_back(at.ids[i]);
   }
   rev.plans = std::move(r.plans.vehicles);

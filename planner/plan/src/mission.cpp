@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "kairos/plan/assignment.hpp"
 
@@ -29,7 +30,9 @@ CatchReplanResult replan_catch(const CatchMission& m, const CatchReplan& at) {
   if (n == 0) throw std::invalid_argument("catch mission: no vehicles");
   if (at.ids.size() != n) throw std::invalid_argument("catch re-plan: one id per position needed");
   if (!(m.t_b_s > m.t0_s)) throw std::invalid_argument("catch mission: t_b must be after t0");
-  if (at.move_infeasible && !(m.accel_max_mps2 > 0.0)) throw std::invalid_argument("catch mission: accel_max_mps2 must be > 0");
+  if (!at.already_late.empty() && at.already_late.size() != n)
+    throw std::invalid_argument("catch re-plan: one already_late flag per vehicle needed");
+  if ((at.move_infeasible || !at.already_late.empty()) && !(m.accel_max_mps2 > 0.0)) throw std::invalid_argument("catch mission: accel_max_mps2 must be > 0");
   CatchReplanResult result;
   PlanResult& out = result.plans;
   const double spacing = m.spacing_margin * m.safety_distance_m;
@@ -54,8 +57,10 @@ CatchReplanResult replan_catch(const CatchMission& m, const CatchReplan& at) {
     vp.contact_w = slots[assignment[i]];
     vp.yaw_ref_rad = m.yaw_ref_rad;
     // The earliest meeting this vehicle can make from where it is now.
-    const double earliest = at.t_now_s + min_tbg_window_s((vp.contact_w - starts[i]).norm(), m.accel_max_mps2);
-    const double t_meet = at.move_infeasible ? std::max(m.t_b_s, earliest) : m.t_b_s;
+    double earliest = at.t_now_s + min_tbg_window_s((vp.contact_w - starts[i]).norm(), m.accel_max_mps2);
+    if (at.step_s > 0.0 && earliest > m.t_b_s) earliest = std::ceil(earliest / at.step_s) * at.step_s;
+    const bool may_move = at.move_infeasible || (i < at.already_late.size() && at.already_late[i]);
+    const double t_meet = may_move ? std::max(m.t_b_s, earliest) : m.t_b_s;
     result.late_meeting[i] = t_meet > m.t_b_s ? 1 : 0;
     vp.phases.push_back(Phase{at.t_now_s, t_meet, hold_at(vp.contact_w)});
     if (m.circle_after) {
@@ -70,8 +75,11 @@ CatchReplanResult replan_catch(const CatchMission& m, const CatchReplan& at) {
       // A circle grown for a large swarm keeps the configured circle's speed
       // (radius x rate), not its angular rate.
       c.rate_radps = m.circle_rate_radps * (m.circle_radius_m > 0 ? m.circle_radius_m / out.circle_radius_m : 1.0);
+      // The slots turn together from t_b: a late vehicle's slot is where it
+      // would be had it met on time (a t_meet reference would put it
+      // rate (t_meet - t_b) ahead of its place, onto a neighbour's).
       c.phase0_rad = slot_angle[assignment[i]];
-      c.t_ref_s = t_meet;
+      c.t_ref_s = m.t_b_s;
       vp.phases.push_back(Phase{t_meet, t_meet + m.circle_capture_s, c});
     }
   }
@@ -86,6 +94,42 @@ PlanResult plan_catch(const CatchMission& m, const std::vector<Eigen::Vector3d>&
   at.move_infeasible = false;
   for (std::size_t i = 0; i < starts.size(); ++i) at.ids.push_back(static_cast<std::uint32_t>(i));
   return replan_catch(m, at).plans;
+}
+
+PlanResult plan_catch(const CatchMission& m, const std::vector<Eigen::Vector3d>& starts,
+                      const std::vector<std::uint32_t>& joining_later) {
+  std::vector<char> waits(starts.size(), 0);
+  for (std::uint32_t id : joining_later) {
+    if (id >= starts.size()) throw std::invalid_argument("catch mission: joining vehicle " + std::to_string(id) + " does not exist");
+    waits[id] = 1;
+  }
+  CatchReplan at;
+  at.t_now_s = m.t0_s;
+  at.target_w = m.target_w;
+  at.move_infeasible = false;
+  for (std::size_t i = 0; i < starts.size(); ++i)
+    if (!waits[i]) {
+      at.ids.push_back(static_cast<std::uint32_t>(i));
+      at.positions_w.push_back(starts[i]);
+    }
+  if (at.ids.empty()) throw std::invalid_argument("catch mission: every vehicle joins later; at least one must fly from t0");
+  PlanResult team = replan_catch(m, at).plans;
+  PlanResult out = team;
+  out.vehicles.clear();
+  out.vehicles.resize(starts.size());
+  for (VehiclePlan& vp : team.vehicles) out.vehicles[vp.vehicle_id] = std::move(vp);
+  for (std::size_t i = 0; i < starts.size(); ++i)
+    if (waits[i]) out.vehicles[i] = standby_plan(m, static_cast<std::uint32_t>(i), starts[i]);
+  return out;
+}
+
+VehiclePlan standby_plan(const CatchMission& m, std::uint32_t id, const Eigen::Vector3d& start_w) {
+  VehiclePlan vp;
+  vp.vehicle_id = id;
+  vp.contact_w = start_w;
+  vp.yaw_ref_rad = m.yaw_ref_rad;
+  vp.phases.push_back(Phase{m.t0_s, m.t_b_s, hold_at(start_w)});
+  return vp;
 }
 
 PlanResult plan_track(const TrackMission& m, std::size_t n) {

@@ -77,6 +77,9 @@ void write_metrics_json(const std::string& path, const RunInfo& info, const RunM
     o["plan_revisions"] = v.plan_revisions;
     o["replan_latency_max_s"] = v.replan_latency_max_s;
     o["removed"] = v.removed;
+    o["joined_at_s"] = v.joined_at_s >= 0 ? nlohmann::json(v.joined_at_s) : nlohmann::json(nullptr);
+    o["late"] = v.late;
+    o["meeting_t_s"] = v.meeting_t_s;
     o["rms_error_after_tb_m"] = v.rms_error_after_tb_m;
     o["max_error_after_tb_m"] = v.max_error_after_tb_m;
     o["thrust_min_n"] = num(v.thrust_min_n);

@@ -235,6 +235,7 @@ void Recorder::record(std::uint64_t k, const std::vector<core::VehicleState>& tr
 RunMetrics Recorder::finish() {
   flush();
   for (std::size_t i = 0; i < acc_.size(); ++i) {
+    metrics_.vehicles[i].meeting_t_s = plans_[i].phases.empty() ? 0.0 : plans_[i].phases.front().t_tbg_end_s;
     metrics_.vehicles[i].max_tilt_deg = std::acos(std::clamp(acc_[i].min_b3_z, -1.0, 1.0)) * kRadToDeg;
     metrics_.vehicles[i].rms_error_after_tb_m =
         acc_[i].n_after ? std::sqrt(acc_[i].sum_sq_after / static_cast<double>(acc_[i].n_after)) : 0.0;

@@ -87,6 +87,19 @@ struct Fault {
   double lost_at_s = 0.0;
 };
 
+/// A vehicle joining the catch late (section `joins`): until at_s it hovers
+/// at its start pose with its own pilot (plan::standby_plan: holding its
+/// start point, out of the team: no contact point, not in the ring); at at_s
+/// the planner takes it in, re-spaces the ring for the vehicles present and
+/// re-assigns them from where they are. A joiner that cannot reach its slot
+/// by t_b within mission.replan.accel_max_mps2 is reported late and given the
+/// earliest meeting it can make. at_s is in (t0, t_b): at t0 a vehicle is
+/// simply in the team, after t_b the catch is over.
+struct Join {
+  std::uint32_t vehicle = 0;
+  double at_s = 0.0;
+};
+
 /// The sections every view reads: sim, mission, vehicles, agents, spawn, success.
 struct Core {
   std::string name;        ///< file stem, e.g. "catch"
@@ -103,6 +116,7 @@ struct Core {
   TargetSpec target;
   ReplanSpec replan;
   std::vector<Fault> faults;
+  std::vector<Join> joins;
   plan::TrackMission track_mission;
   std::vector<InitialCondition> vehicles;
   SpawnSpec spawn;
@@ -113,7 +127,7 @@ struct Core {
   /// Steps between two target fixes / two timed re-plans (0: no timed re-plan).
   std::uint64_t fix_every_steps() const;
   std::uint64_t replan_every_steps() const;
-  /// True when the planner keeps planning after t0 (moving target or faults).
+  /// True when the planner keeps planning after t0 (moving target, faults or joins).
   bool replans() const;
 };
 
@@ -130,7 +144,14 @@ std::vector<core::VehicleState> initial_states(const Core& s, std::size_t n, std
 /// names a vehicle >= n.
 std::vector<Fault> faults_for(const Core& s, std::size_t n);
 
-/// Plans for n vehicles starting from `initial` (catch: ring + CAPT assignment).
+/// The joins that apply to a run of n vehicles; throws ScenarioError when one
+/// names a vehicle >= n or when every vehicle would join late.
+std::vector<Join> joins_for(const Core& s, std::size_t n);
+/// Their vehicle ids.
+std::vector<std::uint32_t> joining_ids(const Core& s, std::size_t n);
+
+/// Plans for n vehicles starting from `initial` (catch: ring + CAPT
+/// assignment for the vehicles flying from t0; joiners plan::standby_plan).
 plan::PlanResult make_plans(const Core& s, const std::vector<core::VehicleState>& initial);
 
 /// The running catch's planner configuration (the in-process runner and

@@ -39,15 +39,19 @@ struct Revision {
 
 class CatchReplanner {
  public:
-  /// Vehicles 0..n-1, all present; revision 1 is plan_catch at t0 (made by the caller).
-  CatchReplanner(const ReplannerConfig& config, std::size_t n_vehicles);
+  /// Vehicles 0..n-1, present but for `joining_later` (ids: they fly
+  /// standby_plan until add()); revision 1 is plan_catch at t0 (made by the
+  /// caller with the same ids).
+  CatchReplanner(const ReplannerConfig& config, std::size_t n_vehicles,
+                 const std::vector<std::uint32_t>& joining_later = {});
 
   /// A target fix z_w taken at time t.
   void on_fix(double t, const Eigen::Vector3d& z_w) { estimator_.update(t, z_w); }
   /// Vehicle `id` is gone (lost) / is (back) in the team. Either makes the
   /// next due() true. Ids >= the vehicle count are ignored. Only the revision
   /// after a join moves a meeting that cannot be made by t_b to a later time
-  /// (late_ids); timed and loss revisions keep t_b for everyone.
+  /// (late_ids: the joiner's, or a team member's whose re-spaced slot is out of
+  /// reach); timed and loss revisions keep t_b for everyone.
   void remove(std::uint32_t id);
   void add(std::uint32_t id);
 
@@ -63,12 +67,15 @@ class CatchReplanner {
   Eigen::Vector3d predicted_target() const;
   const TargetEstimator& estimator() const { return estimator_; }
   bool present(std::uint32_t id) const { return id < present_.size() && present_[id] != 0; }
+  /// The last revision gave vehicle `id` a meeting after t_b.
+  bool late(std::uint32_t id) const { return id < late_.size() && late_[id] != 0; }
   std::uint32_t plan_id() const { return plan_id_; }
 
  private:
   ReplannerConfig config_;
   TargetEstimator estimator_;
   std::vector<char> present_;
+  std::vector<char> late_;  ///< per id: its meeting is after t_b (kept by later revisions)
   bool team_changed_ = false;
   bool joined_ = false;  ///< a vehicle joined since the last revision
   std::uint32_t plan_id_ = 1;

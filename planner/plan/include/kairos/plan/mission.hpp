@@ -34,6 +34,8 @@ struct CatchMission {
   double circle_capture_s = 3.0;  ///< length of the second TBG window [s]
   /// Largest reference acceleration a re-plan may ask of a vehicle [m/s^2]:
   /// a contact point it cannot reach by t_b within it moves to a later meeting.
+  /// The airframe's envelope bounds it (scenario: m (g + a) within the thrust
+  /// the airframe and the controller give; see scenario/src/sim.cpp).
   double accel_max_mps2 = 4.0;
 };
 
@@ -57,6 +59,20 @@ struct PlanResult {
 /// Contact points on the ring (slot j at ring_phase + 2 pi j / N) assigned by
 /// minimum sum of squared distances (CAPT).
 PlanResult plan_catch(const CatchMission& mission, const std::vector<Eigen::Vector3d>& initial_positions_w);
+/// The same with the vehicles `joining_later` (ids) out of the team: the ring
+/// is spaced and assigned for the others only; each of those gets
+/// standby_plan() until a revision makes it join. Throws std::invalid_argument
+/// when no vehicle is left for t0 or an id is out of range.
+PlanResult plan_catch(const CatchMission& mission, const std::vector<Eigen::Vector3d>& initial_positions_w,
+                      const std::vector<std::uint32_t>& joining_later);
+
+/// A vehicle waiting to join the catch: it hovers where it starts (its own
+/// pilot holds `start_w`; no contact point, not in the ring or the CAPT
+/// bound). Its one phase has the mission's TBG window [t0, t_b], the one the
+/// team flies, so that the revision that makes it join is an ordinary
+/// revision of that window (agent::Pilot::replan keeps the window flown: no
+/// jump in S, and the error's TBG still ends at t_b). contact_w is the start.
+VehiclePlan standby_plan(const CatchMission& mission, std::uint32_t vehicle_id, const Eigen::Vector3d& start_w);
 PlanResult plan_track(const TrackMission& mission, std::size_t n_vehicles);
 
 /// A re-plan of a running catch at time t_now_s: the vehicles present (their
@@ -69,6 +85,14 @@ struct CatchReplan {
   /// Move a meeting that accel_max_mps2 cannot make by t_b (false: keep t_b
   /// for everyone, as the initial plan does: the scenario asked for it).
   bool move_infeasible = true;
+  /// Per vehicle (ids order; empty: none): an earlier revision already moved
+  /// its meeting after t_b. Its meeting is again its earliest one from here
+  /// (never pulled back to a t_b it cannot make), whatever move_infeasible says.
+  std::vector<char> already_late;
+  /// > 0: a moved meeting is rounded up to a multiple of this [s] (the
+  /// control step), so that it falls on a sample and is never earlier than
+  /// the envelope allows.
+  double step_s = 0.0;
 };
 
 /// The plans of a re-plan: contact points re-spaced on the ring around
@@ -78,6 +102,8 @@ struct CatchReplan {
 /// arrival time holds). A vehicle that cannot reach its contact point by t_b
 /// within accel_max_mps2 (see min_tbg_window_s) gets the earliest feasible
 /// meeting instead (its first phase ends later; late_meeting in the result).
+/// Every circle slot keeps t_b as its time reference, a late vehicle's too,
+/// so that the slots stay evenly spaced around the target whoever is late.
 /// PlanResult::vehicles is in `ids` order. plan_catch is the re-plan at t0
 /// from the initial positions.
 struct CatchReplanResult {
@@ -87,11 +113,14 @@ struct CatchReplanResult {
 CatchReplanResult replan_catch(const CatchMission& mission, const CatchReplan& at);
 
 /// Shortest TBG window [s] in which the position reference moves `distance_m`
-/// with peak acceleration at most accel_max_mps2: the reference follows the
-/// TBG's quintic chi, whose second derivative peaks at 10/sqrt(3) per
-/// window^2, so T = sqrt(10/sqrt(3) d / a_max). (The TBG's exponent 1 + eps
-/// shapes the error slightly differently; eps <= 0.1 changes the peak by a few
-/// per cent.)
+/// from rest to rest with peak acceleration at most accel_max_mps2: the
+/// reference follows the TBG's quintic chi of (63) (the re-plan's transition,
+/// agent::Pilot::replan), whose second derivative peaks at 10/sqrt(3) per
+/// window^2, so T = sqrt(10/sqrt(3) d / a_max). Exact for a reference at rest
+/// at the re-plan (a hovering joiner, the SMC's hold reference); a moving one
+/// (Lee's path) needs its velocity's share besides. (The TBG's exponent
+/// 1 + eps shapes the error slightly differently; eps <= 0.1 changes the peak
+/// by a few per cent.)
 double min_tbg_window_s(double distance_m, double accel_max_mps2);
 
 /// Ring radius so that neighbouring slots are >= min_spacing apart (chord).

@@ -37,6 +37,9 @@ struct VehicleMetrics {
   std::uint32_t plan_revisions = 1;      ///< plan revisions flown (1: the first plan only)
   double replan_latency_max_s = 0.0;     ///< planner input -> agent flying the revision, worst [s]
   bool removed = false;                  ///< taken out by a scenario fault: not judged, not in the separation
+  double joined_at_s = -1.0;             ///< joined the team late at this time (scenario joins); -1: from the start
+  bool late = false;                     ///< its meeting was moved after t_b (out of reach within the envelope)
+  double meeting_t_s = 0.0;              ///< when arrival_error_m is taken: t_b, or its later meeting
   double arrival_attitude_error_deg = kUnlimited;  ///< angle to level attitude with yaw_ref at t_b
   double rms_error_after_tb_m = 0.0;     ///< after the last TBG window
   double max_error_after_tb_m = 0.0;
@@ -119,6 +122,10 @@ class Recorder {
   void revise(std::size_t i, plan::VehiclePlan plan, const Eigen::Vector3d& planned_target_w, double latency_s);
   /// Vehicle i is taken out of the mission (a scenario fault).
   void remove(std::size_t i) { metrics_.vehicles[i].removed = true; }
+  /// Vehicle i joins the team at t_s (a scenario join).
+  void join(std::size_t i, double t_s) { metrics_.vehicles[i].joined_at_s = t_s; }
+  /// Vehicle i's revision moved its meeting after t_b (late) or not.
+  void set_late(std::size_t i, bool late) { metrics_.vehicles[i].late = late; }
 
   /// Flushes the CSV (call on shutdown paths too: no produced data is lost).
   void flush();
