@@ -86,6 +86,14 @@ void InprocessReplan::step(std::uint64_t k, world::World& world, std::vector<age
                    "kairos: plan %u: vehicle %u cannot reach its contact point by t_b = %.3f s within %.3g m/s^2; "
                    "next feasible meeting at t = %.3f s\n",
                    rev.plan_id, vp.vehicle_id, t_b_s_, accel_max_mps2_, vp.phases.front().t_tbg_end_s);
+  for (std::uint32_t id : rev.deferred_ids) {
+    recorder_.join(id, -1.0);
+    recorder_.set_late(id, true);
+    std::fprintf(stderr,
+                 "kairos: plan %u: vehicle %u joins too late: the team cannot re-space for it by t_b = %.3f s within "
+                 "%.3g m/s^2; it stays out, holding its start\n",
+                 rev.plan_id, id, t_b_s_, accel_max_mps2_);
+  }
   if (!rev.separation_ok)
     std::fprintf(stderr, "kairos: plan %u: planned separation %.3f m below the safety distance\n", rev.plan_id,
                  rev.planned_min_separation_m);

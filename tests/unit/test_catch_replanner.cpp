@@ -97,6 +97,7 @@ TEST(CatchReplanner, ALostVehicleTriggersARevisionThatReSpacesTheSurvivors) {
 TEST(CatchReplanner, AJoinerThatCannotMakeTbGetsALaterMeeting) {
   ReplannerConfig c = config();
   c.mission.accel_max_mps2 = 2.0;
+  c.mission.circle_after = false;  // the meeting is on the ring (with the circle: see below)
   CatchReplanner p(c, 3);
   p.remove(2);
   (void)p.replan(100, {{0.5, 1, 1}, {1.5, 1, 1}, {0, 0, 0}});
@@ -156,16 +157,22 @@ TEST(CatchReplanner, AJoinerIsLateExactlyWhenItsEnvelopeCannotMakeTbAndItsMeetin
     const Revision r = p.replan(k, at);
     const double t = static_cast<double>(k) * 1e-3;
     const VehiclePlan& joiner = r.plans[3];
-    const double earliest = t + min_tbg_window_s((joiner.contact_w - at[3]).norm(), 4.0);
+    // Its ring slot (east, at the four-slot radius) and the earliest it can be there.
+    const Eigen::Vector3d slot(1.0 + 0.45 / std::sqrt(2.0), 1, 1);
+    const double earliest = t + min_tbg_window_s((slot - at[3]).norm(), 4.0);
     const bool late = std::find(r.late_ids.begin(), r.late_ids.end(), 3u) != r.late_ids.end();
     EXPECT_EQ(late, earliest > 5.0) << "t_join " << t;
     EXPECT_EQ(p.late(3), late);
+    EXPECT_TRUE(r.deferred_ids.empty());
     const double meet = joiner.phases.front().t_tbg_end_s;
     if (late) {
       EXPECT_GE(meet, earliest);  // never earlier than the envelope allows
-      EXPECT_LT(meet, earliest + 1e-3);
       EXPECT_NEAR(meet * 1000.0, std::round(meet * 1000.0), 1e-6);  // on a control step
+      // It meets the formation on its circle slot (radius 0.5) at that time.
+      EXPECT_NEAR((joiner.contact_w - Eigen::Vector3d(1, 1, 1)).norm(), 0.5, 1e-12);
+      EXPECT_EQ(joiner.contact_w, sample(joiner.phases.front().orbit, meet).p_w);
     } else {
+      EXPECT_NEAR((joiner.contact_w - slot).norm(), 0.0, 1e-12);
       EXPECT_DOUBLE_EQ(meet, 5.0);
     }
     EXPECT_FALSE(was_late && !late) << "joining later made it on time at t_join " << t;
@@ -190,8 +197,10 @@ TEST(CatchReplanner, TheJoinersReferenceStaysWithinTheAccelerationBoundItWasPlan
   const Transition tr = transition_onto(ph.orbit, ph.t_start_s, ph.t_tbg_end_s, from);
   double peak = 0.0;
   for (double t = ph.t_start_s; t <= ph.t_tbg_end_s; t += 1e-4) peak = std::max(peak, sample(ph.orbit, tr, t).a_w.norm());
-  EXPECT_LE(peak, 4.0 + 1e-9);
-  EXPECT_GE(peak, 4.0 * 0.99);  // and uses it: the meeting is the earliest
+  EXPECT_LE(peak, 4.0 * 1.001);  // the planner samples every 2 ms, this every 0.1 ms
+  // and nearly uses it: the search starts at the ring slot's earliest
+  // meeting, which here is already within the bound onto the circle (3.76).
+  EXPECT_GE(peak, 4.0 * 0.9);
 }
 
 TEST(CatchReplanner, ALateJoinerStaysLateThroughALaterTimedRevision) {
@@ -220,14 +229,29 @@ TEST(CatchReplanner, ALateJoinersCircleSlotKeepsItsPlaceAmongTheOthers) {
   ASSERT_EQ(r.late_ids.size(), 1u);
   const double t = 12.0;
   std::vector<Eigen::Vector3d> q;
-  for (const VehiclePlan& vp : r.plans) {
-    ASSERT_EQ(vp.phases.size(), 2u);
-    q.push_back(sample(vp.phases[1].orbit, t).p_w);
-  }
+  for (const VehiclePlan& vp : r.plans) q.push_back(sample(vp.phases.back().orbit, t).p_w);
+  ASSERT_EQ(r.plans[3].phases.size(), 1u);  // straight onto its slot
   double closest = 1e9;
   for (std::size_t i = 0; i < 4; ++i)
     for (std::size_t j = i + 1; j < 4; ++j) closest = std::min(closest, (q[i] - q[j]).norm());
   EXPECT_NEAR(closest, 0.5 * std::sqrt(2.0), 1e-9);  // the circle's 90-degree chord
+}
+
+TEST(CatchReplanner, AJoinTheTeamCannotReSpaceForByTbIsDeferredAndTheTeamKeepsItsMeeting) {
+  // 0.2 s before t_b the team's 0.16-0.06 m to the four-slot ring take up to 0.48 s.
+  CatchReplanner p(config(), 4, {3});
+  p.add(3);
+  const std::vector<Eigen::Vector3d> at{{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+  const Revision r = p.replan(4800, at);
+  ASSERT_EQ(r.deferred_ids, std::vector<std::uint32_t>{3});
+  EXPECT_FALSE(p.present(3));  // out of the team again
+  EXPECT_TRUE(r.late_ids.empty());
+  ASSERT_EQ(r.plans.size(), 3u);
+  for (const VehiclePlan& vp : r.plans) {
+    EXPECT_DOUBLE_EQ(vp.phases.front().t_tbg_end_s, 5.0);
+    EXPECT_LT((vp.contact_w - at[vp.vehicle_id]).norm(), 0.02);  // its three-slot point, where it is
+  }
+  EXPECT_FALSE(p.due(4801));
 }
 
 TEST(CatchPlan, VehiclesJoiningLaterHoverAtTheirStartOutsideTheTeamsRing) {

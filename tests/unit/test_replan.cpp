@@ -131,6 +131,7 @@ TEST(Replan, ThreeSurvivorsAreReSpacedAndAssignedFromWhereTheyAre) {
 
 TEST(Replan, AJoinerThatCannotMakeTbGetsTheEarliestFeasibleMeeting) {
   CatchMission m;  // t_b = 5 s, accel_max 4 m/s^2
+  m.circle_after = false;  // the later meeting on the ring (with the circle: test_catch_replanner)
   CatchReplan at;
   at.t_now_s = 4.5;  // 0.5 s before t_b
   at.target_w = m.target_w;
@@ -143,8 +144,7 @@ TEST(Replan, AJoinerThatCannotMakeTbGetsTheEarliestFeasibleMeeting) {
   const double d = (r.plans.vehicles[1].contact_w - at.positions_w[1]).norm();
   EXPECT_NEAR(r.plans.vehicles[1].phases[0].t_tbg_end_s, 4.5 + min_tbg_window_s(d, m.accel_max_mps2), 1e-12);
   EXPECT_GT(r.plans.vehicles[1].phases[0].t_tbg_end_s, 5.0);
-  // The circle then starts at that vehicle's own meeting.
-  EXPECT_DOUBLE_EQ(r.plans.vehicles[1].phases[1].t_start_s, r.plans.vehicles[1].phases[0].t_tbg_end_s);
+  EXPECT_EQ(r.plans.vehicles[1].phases.size(), 1u);
 }
 
 TEST(Replan, MinimumWindowMatchesThePeakAccelerationOfTheQuinticProfile) {

@@ -108,7 +108,7 @@ TEST(ScenarioTarget, JoinsOutOfRangeOrContradictoryAreOneLineErrorsNamingTheKey)
   EXPECT_NE(err("  - {vehicle: 1, at_s: 5}\n").find("at_s: the catch is over at t_b"), std::string::npos);
   EXPECT_NE(err("  - {vehicle: 1, at_s: 7}\n").find("at_s"), std::string::npos);
   EXPECT_NE(err("  - {vehicle: 1, at_s: -1}\n").find("at_s"), std::string::npos);
-  EXPECT_NE(err("  - {vehicle: 1, at: 1}\n").find("joins[0].at: unknown key"), std::string::npos);
+  EXPECT_NE(err("  - {vehicle: 1, at_s: 1, at: 1}\n").find("joins[0].at: unknown key"), std::string::npos);
   EXPECT_NE(err("  - {vehicle: 1, at_s: 1}\n  - {vehicle: 1, at_s: 2}\n").find("joins twice"), std::string::npos);
   EXPECT_NE(error_of(kBase + "faults:\n  - {vehicle: 1, lost_at_s: 2}\njoins:\n  - {vehicle: 1, at_s: 1}\n")
                 .find("also lost"),

@@ -1,5 +1,6 @@
 #include "kairos/plan/catch_replanner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -26,7 +27,7 @@ void CatchReplanner::add(std::uint32_t id) {
   if (id < present_.size() && !present_[id]) {
     present_[id] = 1;
     team_changed_ = true;
-    joined_ = true;
+    joining_.push_back(id);
   }
 }
 
@@ -44,29 +45,55 @@ Eigen::Vector3d CatchReplanner::predicted_target() const {
 
 Revision CatchReplanner::replan(std::uint64_t k, const std::vector<Eigen::Vector3d>& positions_by_id) {
   if (positions_by_id.size() < present_.size()) throw std::invalid_argument("replanner: one position per vehicle id needed");
-  CatchReplan at;
-  at.t_now_s = static_cast<double>(k) * config_.dt_s;
-  at.target_w = predicted_target();
-  // Only a joiner's revision may move a meeting: the team already flying was
-  // planned for t_b and a timed or loss revision keeps it for everyone.
-  at.move_infeasible = joined_;
-  at.step_s = config_.dt_s;
-  for (std::uint32_t id = 0; id < present_.size(); ++id)
-    if (present_[id]) {
-      at.ids.push_back(id);
-      at.positions_w.push_back(positions_by_id[id]);
-      // A late vehicle stays late: a timed revision must not pull its
-      // meeting back to a t_b it cannot make.
-      at.already_late.push_back(late_[id]);
-    }
-  if (at.ids.empty()) throw std::invalid_argument("replanner: no vehicle left to plan for");
+  const auto is_joining = [&](std::uint32_t id) { return std::find(joining_.begin(), joining_.end(), id) != joining_.end(); };
+  const auto plan_for_present = [&] {
+    CatchReplan at;
+    at.t_now_s = static_cast<double>(k) * config_.dt_s;
+    at.target_w = predicted_target();
+    // Only a joiner may meet later than t_b: the team already flying was
+    // planned for t_b and a timed or loss revision keeps it for everyone.
+    at.move_infeasible = false;
+    at.step_s = config_.dt_s;
+    for (std::uint32_t id = 0; id < present_.size(); ++id)
+      if (present_[id]) {
+        at.ids.push_back(id);
+        at.positions_w.push_back(positions_by_id[id]);
+        // A late vehicle stays late: a timed revision must not pull its
+        // meeting back to a t_b it cannot make.
+        at.already_late.push_back(late_[id] || is_joining(id));
+      }
+    if (at.ids.empty()) throw std::invalid_argument("replanner: no vehicle left to plan for");
+    return at;
+  };
   // After t_b the meeting is over: a re-plan then keeps t_b in the past and
   // only moves the points (replan_catch starts each phase at t_now).
+  CatchReplan at = plan_for_present();
   CatchReplanResult r = replan_catch(config_.mission, at);
-  team_changed_ = false;
-  joined_ = false;
-  ++plan_id_;
   Revision rev;
+  if (!joining_.empty()) {
+    // A team member out of reach of its re-spaced slot by t_b: re-spacing
+    // for the joiners would break the team's meeting (or have it re-spaced
+    // mid-catch). The joiners wait out instead and the team keeps t_b.
+    bool team_ok = true;
+    for (std::size_t i = 0; i < at.ids.size(); ++i)
+      if (!is_joining(at.ids[i]) && !late_[at.ids[i]]) {
+        const VehiclePlan& vp = r.plans.vehicles[i];
+        const double need = min_tbg_window_s((vp.contact_w - at.positions_w[i]).norm(), config_.mission.accel_max_mps2);
+        team_ok = team_ok && at.t_now_s + need <= config_.mission.t_b_s;
+      }
+    if (!team_ok) {
+      for (std::uint32_t id : joining_) {
+        present_[id] = 0;
+        rev.deferred_ids.push_back(id);
+      }
+      joining_.clear();
+      at = plan_for_present();
+      r = replan_catch(config_.mission, at);
+    }
+  }
+  team_changed_ = false;
+  joining_.clear();
+  ++plan_id_;
   rev.plan_id = plan_id_;
   rev.t_s = at.t_now_s;
   rev.target_w = at.target_w;

@@ -24,6 +24,45 @@ double min_tbg_window_s(double distance_m, double accel_max_mps2) {
   return std::sqrt(10.0 / std::sqrt(3.0) * std::max(distance_m, 0.0) / accel_max_mps2);
 }
 
+namespace {
+// The circle slot at `angle`: every slot turns together from t_b, so a late
+// vehicle's is where it would be had it met on time.
+OrbitSpec circle_slot(const CatchMission& m, const Eigen::Vector3d& target_w, double radius_m, double angle) {
+  OrbitSpec c;
+  c.center_w = target_w;
+  c.axis_a_w = Eigen::Vector3d::UnitX();
+  c.axis_b_w = Eigen::Vector3d::UnitY();
+  c.radius_m = radius_m;
+  // A circle grown for a large swarm keeps the configured circle's speed
+  // (radius x rate), not its angular rate.
+  c.rate_radps = m.circle_rate_radps * (m.circle_radius_m > 0 ? m.circle_radius_m / radius_m : 1.0);
+  c.phase0_rad = angle;
+  c.t_ref_s = m.t_b_s;
+  return c;
+}
+
+// Peak acceleration of the transition from rest at p0 (t0) onto `orbit` at t1,
+// sampled every 2 ms: the reference the pilot flies (transition_onto).
+double transition_peak_accel(const OrbitSpec& orbit, const Eigen::Vector3d& p0, double t0, double t1) {
+  RefSample from;
+  from.p_w = p0;
+  const Transition tr = transition_onto(orbit, t0, t1, from);
+  double peak = 0.0;
+  for (double t = t0; t <= t1; t += 2e-3) peak = std::max(peak, sample(orbit, tr, t).a_w.norm());
+  return std::max(peak, sample(orbit, tr, t1).a_w.norm());
+}
+
+// The earliest end >= t_min (on the step grid) of a transition onto a moving
+// orbit within accel_max: the orbit's own speed and turn add to the offset's
+// share, so the window is searched, growing 1 % at a time.
+double earliest_onto(const OrbitSpec& orbit, const Eigen::Vector3d& p0, double t0, double t_min, double accel_max,
+                     double step_s) {
+  double t1 = t_min;
+  for (int i = 0; i < 400 && transition_peak_accel(orbit, p0, t0, t1) > accel_max; ++i) t1 = t0 + (t1 - t0) * 1.01;
+  return step_s > 0.0 ? std::ceil(t1 / step_s) * step_s : t1;
+}
+}  // namespace
+
 CatchReplanResult replan_catch(const CatchMission& m, const CatchReplan& at) {
   const std::vector<Eigen::Vector3d>& starts = at.positions_w;
   const std::size_t n = starts.size();
@@ -62,24 +101,24 @@ CatchReplanResult replan_catch(const CatchMission& m, const CatchReplan& at) {
     const bool may_move = at.move_infeasible || (i < at.already_late.size() && at.already_late[i]);
     const double t_meet = may_move ? std::max(m.t_b_s, earliest) : m.t_b_s;
     result.late_meeting[i] = t_meet > m.t_b_s ? 1 : 0;
+    if (result.late_meeting[i] && m.circle_after) {
+      // A late vehicle meets the formation on its circle slot instead: the
+      // others have left the ring for the circle by then and turn through
+      // every angle of it, so a point held on the ring would be in their way.
+      // Its one phase is the TBG onto that slot, ending at the earliest time
+      // the transition from rest stays within accel_max_mps2.
+      const OrbitSpec c = circle_slot(m, at.target_w, out.circle_radius_m, slot_angle[assignment[i]]);
+      const double t_on = earliest_onto(c, starts[i], at.t_now_s, t_meet, m.accel_max_mps2, at.step_s);
+      vp.contact_w = sample(c, t_on).p_w;
+      vp.phases.push_back(Phase{at.t_now_s, t_on, c});
+      continue;
+    }
     vp.phases.push_back(Phase{at.t_now_s, t_meet, hold_at(vp.contact_w)});
     if (m.circle_after) {
       // Second TBG phase: from the contact point onto the circle slot radially
       // outside it. Slots keep their angular spacing on the circle, so for two
       // vehicles they stay in opposite phase and never meet.
-      OrbitSpec c;
-      c.center_w = at.target_w;
-      c.axis_a_w = Eigen::Vector3d::UnitX();
-      c.axis_b_w = Eigen::Vector3d::UnitY();
-      c.radius_m = out.circle_radius_m;
-      // A circle grown for a large swarm keeps the configured circle's speed
-      // (radius x rate), not its angular rate.
-      c.rate_radps = m.circle_rate_radps * (m.circle_radius_m > 0 ? m.circle_radius_m / out.circle_radius_m : 1.0);
-      // The slots turn together from t_b: a late vehicle's slot is where it
-      // would be had it met on time (a t_meet reference would put it
-      // rate (t_meet - t_b) ahead of its place, onto a neighbour's).
-      c.phase0_rad = slot_angle[assignment[i]];
-      c.t_ref_s = m.t_b_s;
+      const OrbitSpec c = circle_slot(m, at.target_w, out.circle_radius_m, slot_angle[assignment[i]]);
       vp.phases.push_back(Phase{t_meet, t_meet + m.circle_capture_s, c});
     }
   }

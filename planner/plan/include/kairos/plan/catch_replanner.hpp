@@ -33,6 +33,10 @@ struct Revision {
   Eigen::Vector3d target_w = Eigen::Vector3d::Zero();  ///< predicted target position at t_b
   std::vector<VehiclePlan> plans;            ///< one per vehicle present, ascending id
   std::vector<std::uint32_t> late_ids;       ///< vehicles that cannot make t_b: later meeting
+  /// Joiners left out: the team could not re-space for them by t_b (a slot
+  /// out of a member's reach). The team keeps its meeting; they hold their
+  /// start (standby plan, no revision) and are out of the team again.
+  std::vector<std::uint32_t> deferred_ids;
   double planned_min_separation_m = 0.0;     ///< synchronised straight-line bound from the current positions
   bool separation_ok = true;                 ///< bound >= the safety distance (or < 2 vehicles)
 };
@@ -50,8 +54,10 @@ class CatchReplanner {
   /// Vehicle `id` is gone (lost) / is (back) in the team. Either makes the
   /// next due() true. Ids >= the vehicle count are ignored. Only the revision
   /// after a join moves a meeting that cannot be made by t_b to a later time
-  /// (late_ids: the joiner's, or a team member's whose re-spaced slot is out of
-  /// reach); timed and loss revisions keep t_b for everyone.
+  /// (late_ids: joiners only; it meets the formation on its circle slot when
+  /// the mission circles after t_b). A join the team itself cannot re-space
+  /// for by t_b is deferred (deferred_ids): the team keeps its meeting.
+  /// Timed and loss revisions keep t_b for everyone not already late.
   void remove(std::uint32_t id);
   void add(std::uint32_t id);
 
@@ -77,7 +83,7 @@ class CatchReplanner {
   std::vector<char> present_;
   std::vector<char> late_;  ///< per id: its meeting is after t_b (kept by later revisions)
   bool team_changed_ = false;
-  bool joined_ = false;  ///< a vehicle joined since the last revision
+  std::vector<std::uint32_t> joining_;  ///< vehicles that joined since the last revision
   std::uint32_t plan_id_ = 1;
 };
 
