@@ -79,6 +79,11 @@ void print_summary(const std::string& dir) {
 int run_distributed(const scenario::Scenario& s, const RunOptions& o, const DistributedOptions& d,
                     const std::atomic<bool>& stop) {
   const RunSetup rs = resolve(s, o);
+  if (!s.joins.empty()) {
+    std::fprintf(stderr, "kairos: %s has late joiners (section joins), which only the in-process run flies so far: drop --dds\n",
+                 s.path.c_str());
+    return node::kExitUsage;
+  }
   if (s.replans() && d.sims > 1) {
     std::fprintf(stderr, "kairos: %s re-plans (a moving target or faults): fly it with one sim (drop --sims)\n", s.path.c_str());
     return node::kExitUsage;

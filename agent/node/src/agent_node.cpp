@@ -115,7 +115,7 @@ int AgentNode::wait_plan() {
       }
       if (pl->vehicle_id == o_.id) {
         try {
-          pilot_ = std::make_unique<agent::Pilot>(o_.controller, wire::from_msg(*pl));
+          pilot_ = std::make_unique<agent::Pilot>(o_.controller, wire::from_msg(*pl), o_.replan_limits);
         } catch (const wire::WireError& e) {
           std::fprintf(stderr, "kairos-agent: bad plan for vehicle %u: %s\n", o_.id, e.what());
           publish_status(msg::AgentStatus::kError, "bad plan");

@@ -30,6 +30,7 @@ std::optional<Fault> parse_fault(const std::string& text);
 struct AgentOptions {
   std::uint32_t id = 0;
   control::ControllerConfig controller;  ///< the scenario's controller section (and --controller)
+  agent::ReplanLimits replan_limits;      ///< the scenario's envelope for re-plan transitions (as in process)
   double dt_s = 1e-3;
   std::uint64_t last_step = 10000;  ///< the run ends after answering this step
   dds::Vendor vendor = dds::Vendor::Cyclone;

@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
     const scenario::AgentScenario s = scenario::load_agent(scenario_path);
     // The controller section, dt and duration only (no plant section).
     o.controller = s.controller;
+    o.replan_limits.accel_max_mps2 = s.catch_mission.accel_max_mps2;
     if (!controller_text.empty()) o.controller.type = *control::parse_controller_type(controller_text);
     o.dt_s = s.dt_s;
     o.last_step = scenario::last_step(s);
