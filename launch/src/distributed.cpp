@@ -80,7 +80,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
                     const std::atomic<bool>& stop) {
   const RunSetup rs = resolve(s, o);
   if (!s.joins.empty()) {
-    std::fprintf(stderr, "kairos: %s has late joiners (section joins), which only the in-process run flies so far: drop --dds\n",
+    std::fprintf(stderr, "kairos: %s has late joiners (section joins), which only the in-process run flies so far: add --inprocess\n",
                  s.path.c_str());
     return node::kExitUsage;
   }
