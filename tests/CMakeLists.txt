@@ -45,6 +45,55 @@ function(kairos_timeout var seconds)
   set(${var} ${_t} PARENT_SCOPE)
 endfunction()
 
+# A gtest binary that runs kairos executables:
+#   kairos_process_test(<name> SOURCES <src>... LABELS <labels> TIMEOUT <s>
+#                       [DOMAINS <n>] [DEPENDS <target>...] [BINS <target>...]
+#                       [LIBS <lib>...] [FILTER <gtest filter>] [PROPERTIES <p>...])
+# links gtest, nlohmann_json and tests/support; defines KAIROS_SCENARIO_DIR,
+# KAIROS_TEST_<VENDOR>=1 for each vendor built, KAIROS_TEST_DOMAIN_BASE (the
+# first of DOMAINS ids from kairos_reserve_domains) and, for each target of
+# BINS, KAIROS_<TARGET>_BIN its path (kairos-sim: KAIROS_SIM_BIN, kairos:
+# KAIROS_BIN, kairos-dds-probe: KAIROS_PROBE_BIN); builds after BINS and
+# DEPENDS; registers every case with gtest_discover_tests under LABELS with
+# TIMEOUT seconds stretched by kairos_timeout.
+function(kairos_process_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 A "" "LABELS;TIMEOUT;DOMAINS;FILTER" "SOURCES;DEPENDS;BINS;LIBS;PROPERTIES")
+  add_executable(${name} ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json Threads::Threads ${A_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(${name} PRIVATE KAIROS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  if(A_DOMAINS)
+    kairos_reserve_domains(_base ${A_DOMAINS})
+    target_compile_definitions(${name} PRIVATE KAIROS_TEST_DOMAIN_BASE=${_base})
+  endif()
+  foreach(_v cyclone fastdds)
+    if(TARGET kairos_dds_${_v})
+      string(TOUPPER ${_v} _V)
+      target_compile_definitions(${name} PRIVATE KAIROS_TEST_${_V}=1)
+    endif()
+  endforeach()
+  foreach(_bin ${A_BINS})
+    string(REGEX REPLACE "^kairos-?(dds-)?" "" _short ${_bin})
+    string(TOUPPER "${_short}" _short)
+    if(_short STREQUAL "")
+      set(_def KAIROS_BIN)
+    else()
+      set(_def KAIROS_${_short}_BIN)
+    endif()
+    target_compile_definitions(${name} PRIVATE ${_def}="$<TARGET_FILE:${_bin}>")
+  endforeach()
+  if(A_BINS OR A_DEPENDS)
+    add_dependencies(${name} ${A_BINS} ${A_DEPENDS})
+  endif()
+  kairos_warnings(${name})
+  kairos_timeout(_timeout ${A_TIMEOUT})
+  set(_filter)
+  if(A_FILTER)
+    set(_filter TEST_FILTER "${A_FILTER}")
+  endif()
+  gtest_discover_tests(${name} ${_filter} PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${_timeout} ${A_PROPERTIES})
+endfunction()
+
 foreach(dir unit inprocess dds system distributed bench boundaries install record security)
   add_subdirectory(${dir})
 endforeach()

@@ -25,7 +25,10 @@ json u64(std::uint64_t v) { return std::to_string(v); }
 
 json to_json(const msg::VehicleState& m) {
   return {{"id", m.id}, {"step", u64(m.step)}, {"t_s", m.t_s}, {"p_w", m.p_w}, {"v_w", m.v_w},
-          {"q_wb", m.q_wb}, {"omega_b", m.omega_b}, {"stamp_ns", s64(m.stamp_ns)}};
+          {"q_wb", m.q_wb}, {"omega_b", m.omega_b}, {"stamp_ns", s64(m.stamp_ns)}, {"plan_id", m.plan_id}};
+}
+json to_json(const msg::TargetFix& m) {
+  return {{"target", m.target}, {"step", u64(m.step)}, {"t_s", m.t_s}, {"p_w", m.p_w}, {"stamp_ns", s64(m.stamp_ns)}};
 }
 json to_json(const msg::Command& m) {
   return {{"id", m.id}, {"step", u64(m.step)}, {"thrust_n", m.thrust_n}, {"torque_b", m.torque_b},
@@ -88,6 +91,7 @@ void write_file(const std::string& path, Compression comp, json& expected) {
   const SchemaId s_plan = add_kairos_schema<msg::Plan>(w);
   const SchemaId s_swarm = add_kairos_schema<msg::SwarmState>(w);
   const SchemaId s_status = add_kairos_schema<msg::AgentStatus>(w);
+  const SchemaId s_target = add_kairos_schema<msg::TargetFix>(w);
   std::vector<ChannelId> ch_state, ch_cmd;
   for (int i = 0; i < kVehicles; ++i) {
     ch_state.push_back(w.add_channel("kairos/vehicle/" + std::to_string(i) + "/state", kCdrEncoding, s_state));
@@ -97,8 +101,9 @@ void write_file(const std::string& path, Compression comp, json& expected) {
   const ChannelId ch_plan = w.add_channel("kairos/plan", kCdrEncoding, s_plan);
   const ChannelId ch_swarm = w.add_channel("kairos/swarm", kCdrEncoding, s_swarm);
   const ChannelId ch_status = w.add_channel("kairos/status", kCdrEncoding, s_status);
+  const ChannelId ch_target = w.add_channel("kairos/target", kCdrEncoding, s_target);
 
-  std::uint32_t plan_seq = 0, swarm_seq = 0, status_seq = 0;
+  std::uint32_t plan_seq = 0, swarm_seq = 0, status_seq = 0, target_seq = 0;
   for (int i = 0; i < kVehicles; ++i) {
     msg::Plan p;
     p.vehicle_id = static_cast<std::uint32_t>(i);
@@ -131,6 +136,7 @@ void write_file(const std::string& path, Compression comp, json& expected) {
       v.q_wb = {std::cos(a), 0.0, 0.0, std::sin(a)};
       v.omega_b = {0.0, -0.0, 1.0};
       v.stamp_ns = (i == 1 ? -1 : 1) * (std::int64_t{1'700'000'000'000'000'000} + k * 1'000'003);
+      v.plan_id = k < 200 ? 1u : 0xFFFFFFFFu;
       s.emit(ch_state[i], "kairos/vehicle/" + std::to_string(i) + "/state", static_cast<std::uint32_t>(k), log,
              static_cast<std::uint64_t>(k) * kDtNs, v);
 
@@ -160,6 +166,13 @@ void write_file(const std::string& path, Compression comp, json& expected) {
         sv.omega_b = {0.0, 0.01 * k, 0.0};
       }
       s.emit(ch_swarm, "kairos/swarm", swarm_seq++, log + 300'000, log, sw);
+      msg::TargetFix fix;
+      fix.target = 0;
+      fix.step = static_cast<std::uint64_t>(k);
+      fix.t_s = 0.001 * k;
+      fix.p_w = {0.2 * fix.t_s, -1e-300, 2.0};
+      fix.stamp_ns = -static_cast<std::int64_t>(k) * 3;
+      s.emit(ch_target, "kairos/target", target_seq++, log + 350'000, log, fix);
       for (int i = 0; i < kVehicles; ++i) {
         msg::AgentStatus st;
         st.id = static_cast<std::uint32_t>(i);
