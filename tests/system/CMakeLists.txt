@@ -50,9 +50,9 @@ kairos_process_test(test_system_shard SOURCES test_shard.cpp DOMAINS 5 LABELS sy
 # per vendor and mixed against the in-process run, bad settings, unanswered peers.
 kairos_process_test(test_system_discovery SOURCES test_discovery.cpp DOMAINS 7 LABELS system TIMEOUT 300
                     BINS kairos kairos-dds-probe DEPENDS ${_procs})
-# The running catch over DDS (issue #16): catch-drift (N = 2 on both vendors,
-# N = 8 on Cyclone) and catch-loss in lockstep, each equal to its in-process run.
-kairos_process_test(test_system_replan SOURCES test_replan.cpp DOMAINS 5 LABELS system TIMEOUT 600 BINS kairos
+# The running catch over DDS (issue #16): catch-drift (N = 2 and N = 8) and
+# catch-loss in lockstep on each vendor, each equal to its in-process run.
+kairos_process_test(test_system_replan SOURCES test_replan.cpp DOMAINS 6 LABELS system TIMEOUT 600 BINS kairos
                     DEPENDS ${_procs})
 # --transport shm: each vendor's lockstep run over shared memory equals the
 # in-process run and keeps its states and commands off UDP (own network

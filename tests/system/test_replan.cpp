@@ -3,7 +3,7 @@
 // re-planning with the same CatchReplanner as the in-process run and the sim
 // holding each due step until the revision is in (the states stamped with its
 // plan_id, so every agent switches at that step). On each vendor: the
-// drifting balloon (N = 2; N = 8 on Cyclone) and the loss of vehicle 3 of 4
+// drifting balloon (N = 2 and N = 8) and the loss of vehicle 3 of 4
 // meet the targets, and trajectory.csv equals the in-process run's
 // byte for byte.
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ using kairos::test::timeout_scale;
 namespace {
 const std::string kBin = KAIROS_BIN;
 const std::string kScenarios = KAIROS_SCENARIO_DIR;
-constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;  // 5 ids, reserved by tests/system/CMakeLists.txt
+constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;  // 6 ids, reserved by tests/system/CMakeLists.txt
 
 struct Runs {
   nlohmann::json inprocess, lockstep;
@@ -117,6 +117,9 @@ TEST(LockstepReplan, CycloneLossOfVehicle3ReSpacesTheSurvivorsAndEqualsInProcess
 #ifdef KAIROS_TEST_FASTDDS
 TEST(LockstepReplan, FastddsDriftingBalloonTwoVehiclesWithin5mmAndEqualToInProcess) {
   expect_drift_caught(fly("drift2", "catch-drift.yaml", "fastdds", kDomainBase + 3), 2);
+}
+TEST(LockstepReplan, FastddsDriftingBalloonEightVehiclesWithin5mmAndEqualToInProcess) {
+  expect_drift_caught(fly("drift8", "catch-drift.yaml", "fastdds", kDomainBase + 5, {"--agents", "8"}), 8);
 }
 TEST(LockstepReplan, FastddsLossOfVehicle3ReSpacesTheSurvivorsAndEqualsInProcess) {
   expect_loss_respaced(fly("loss", "catch-loss.yaml", "fastdds", kDomainBase + 4));
