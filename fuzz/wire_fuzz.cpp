@@ -6,8 +6,11 @@
 //    and signed zeros included), for every field the core type carries;
 //  * WireError is the only error, thrown exactly when a count is above its
 //    array (n_phases > kMaxPhases, count > kChunk, a plan of > kMaxPhases);
+//  * a TargetFix is refused (WireError) exactly when its position is not
+//    finite;
 //  * AgentStatus::note_str never reads past the note (an unterminated one
 //    gives its 64 chars); set_note keeps at most 63 and the NUL.
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -175,6 +178,23 @@ void swarm_chunks(fuzz::Input& in) {
   }
 }
 
+void target_fix(fuzz::Input& in) {
+  const auto m = in.raw<msg::TargetFix>();
+  const bool finite = std::isfinite(m.p_w[0]) && std::isfinite(m.p_w[1]) && std::isfinite(m.p_w[2]);
+  Eigen::Vector3d p;
+  try {
+    p = wire::fix_position(m);
+  } catch (const wire::WireError&) {
+    expect(!finite, "WireError for a finite target fix");
+    return;
+  }
+  expect(finite, "a non-finite target fix accepted");
+  const msg::TargetFix b = wire::to_msg(m.target, m.step, m.t_s, p, m.stamp_ns);
+  expect(same(b.target, m.target) && same(b.step, m.step) && same(b.t_s, m.t_s) && same(b.p_w, m.p_w) &&
+             same(b.stamp_ns, m.stamp_ns),
+         "TargetFix msg -> position -> msg changed a bit");
+}
+
 void agent_status(fuzz::Input& in) {
   auto st = in.raw<msg::AgentStatus>();
   // A received note need not hold its NUL (the IDL asks for it, a peer may not
@@ -205,6 +225,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 5: swarm_vehicle(in); break;
     case 6: swarm_state(in); break;
     case 7: swarm_chunks(in); break;
+    case 9: target_fix(in); break;
     default: agent_status(in); break;
   }
   return 0;

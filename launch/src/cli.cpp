@@ -57,6 +57,9 @@ std::variant<Cli, int> parse_args(int argc, const char* const* argv, std::ostrea
       ->check(CLI::Range(1, 100000));
   run->add_option("--fault", c.faults, "test hook: ID:SPEC passes --fault SPEC to agent ID (e.g. 1:hang-at-step:2000)");
   run->add_option("--timeout-s", dist.timeout_s, "bound on the whole run [s] (default: derived from the scenario)");
+  run->add_option("--start-timeout-s", dist.start_timeout_s,
+                  "bound on the start of every process (discovery, handshakes, plans) [s] (default 60)")
+      ->check(CLI::PositiveNumber);
   run->add_option("--discovery", dist.discovery,
                   "how the processes find each other: peers (fixed participant indices, unicast to the sim/planner/recorder "
                   "only), multicast, or auto (default: peers on one host or with --peers; docs/distributed.md)");

@@ -131,10 +131,16 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
     if (!d.secure_dir.empty()) a.insert(a.end(), {"--secure", d.secure_dir});
     return a;
   };
+  // Each child's start bound: sim and planner name it --start-timeout-s,
+  // the agent --plan-timeout-s (its start is the wait for its plan).
+  auto start_bound = [&](std::vector<std::string>& a, const char* flag) {
+    if (d.start_timeout_s > 0) a.insert(a.end(), {flag, std::to_string(d.start_timeout_s)});
+  };
   // Bounded supervision: a lockstep run slower than 1/20 real time, or a
   // real-time run 3x late, is a hung run.
   const double budget = d.timeout_s > 0 ? d.timeout_s
-                                        : 120.0 + (d.mode == "realtime" ? 3.0 * s.duration_s / d.rate : 20.0 * s.duration_s);
+                                        : 120.0 + d.start_timeout_s +
+                                              (d.mode == "realtime" ? 3.0 * s.duration_s / d.rate : 20.0 * s.duration_s);
   Supervisor sup;
   std::size_t planner = SIZE_MAX, recorder = SIZE_MAX;
   std::vector<std::size_t> sims;  // the kairos-sim children (M > 1: shard S of M, run directory shard_dir(S))
@@ -156,6 +162,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       if (sharded) a.insert(a.end(), {"--shard", std::to_string(sh) + "/" + std::to_string(d.sims)});
       if (o.log_hz > 0) a.insert(a.end(), {"--log-hz", std::to_string(o.log_hz)});
       if (d.playout_steps > 0) a.insert(a.end(), {"--playout-steps", std::to_string(d.playout_steps)});
+      start_bound(a, "--start-timeout-s");
       const std::string name = sharded ? "sim-" + std::to_string(sh) : "sim";
       sims.push_back(sup.spawn(name, a, logs + "/" + name + ".log", discovery_env(disc, sim_participant_index(disc, sh), true)));
     }
@@ -164,6 +171,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       const auto c = common(vendor(d.dds_planner));
       a.insert(a.end(), c.begin(), c.end());
       a.insert(a.end(), {"--agents", std::to_string(rs.agents), "--out", o.out_dir});
+      start_bound(a, "--start-timeout-s");
       planner = sup.spawn("planner", a, logs + "/planner.log", discovery_env(disc, planner_participant_index(disc), true));
     }
     for (std::size_t i = 0; i < rs.agents; ++i) {
@@ -174,6 +182,7 @@ int run_distributed(const scenario::Scenario& s, const RunOptions& o, const Dist
       if (d.playout_steps > 0) a.insert(a.end(), {"--playout-steps", std::to_string(d.playout_steps)});
       if (d.faults.count(i)) a.insert(a.end(), {"--fault", d.faults.at(i)});
       if (!d.controller.empty()) a.insert(a.end(), {"--controller", d.controller});
+      start_bound(a, "--plan-timeout-s");
       agents.push_back(sup.spawn("agent-" + std::to_string(i), a, logs + "/agent-" + std::to_string(i) + ".log",
                                  discovery_env(disc, agent_participant_index(disc, i), false)));
     }

@@ -27,6 +27,11 @@ struct DistributedOptions {
   std::set<std::size_t> only_agents;  ///< with only_set
   std::map<std::size_t, std::string> faults;  ///< agent id -> --fault spec (test hook)
   double timeout_s = 0.0;        ///< 0: derived from the scenario
+  /// --start-timeout-s: every child's bound on its start (kairos-sim and
+  /// kairos-planner --start-timeout-s, kairos-agent --plan-timeout-s); 0:
+  /// their own default. Secure Fast DDS authenticates every pair of
+  /// participants, which takes longer than plain discovery on a loaded host.
+  double start_timeout_s = 0.0;
   std::string controller;        ///< passed to every kairos-agent as --controller ("" = the scenario's)
   std::string secure_dir;        ///< --secure DIR (absolute): DDS Security for every process
   std::string discovery = "auto";  ///< --discovery auto|multicast|peers (discovery_plan.hpp)

@@ -12,9 +12,9 @@ InprocessReplan::InprocessReplan(const scenario::Scenario& s, std::size_t n, con
   if (!s.replans()) return;
   planner_.emplace(scenario::replanner_config(s), n, scenario::joining_ids(s, n));
   for (const scenario::Fault& f : scenario::faults_for(s, n))
-    faults_.emplace_back(static_cast<std::uint64_t>(std::llround(f.lost_at_s / s.dt_s)), f.vehicle);
+    faults_.emplace_back(scenario::step_at(s, f.lost_at_s), f.vehicle);
   for (const scenario::Join& j : scenario::joins_for(s, n))
-    joins_.emplace_back(static_cast<std::uint64_t>(std::llround(j.at_s / s.dt_s)), j.vehicle);
+    joins_.emplace_back(scenario::step_at(s, j.at_s), j.vehicle);
   t_b_s_ = s.catch_mission.t_b_s;
   accel_max_mps2_ = s.catch_mission.accel_max_mps2;
   if (s.target.moving()) recorder_.follow_target(s.catch_mission.target_w);

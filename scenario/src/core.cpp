@@ -348,7 +348,9 @@ plan::ReplannerConfig replanner_config(const Core& s) {
   return c;
 }
 
-std::uint64_t last_step(const Core& s) { return static_cast<std::uint64_t>(std::llround(s.duration_s / s.dt_s)); }
+std::uint64_t step_at(const Core& s, double t_s) { return static_cast<std::uint64_t>(std::llround(t_s / s.dt_s)); }
+
+std::uint64_t last_step(const Core& s) { return step_at(s, s.duration_s); }
 
 std::uint64_t log_every(const Core& s, double log_hz, std::size_t agents) {
   double hz = log_hz > 0 ? log_hz : s.log_hz;

@@ -244,3 +244,28 @@ TEST(Launcher, UnknownVendorIsOneLineListingTheAvailableOnes) {
   EXPECT_NE(r.output.find("unknown DDS vendor 'opensplice': available: cyclone"), std::string::npos) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
 }
+
+TEST(Launcher, StartTimeoutReachesEveryProcessAndNamesTheFlagThatRaisesIt) {
+  // A share of a run whose other processes never come: with
+  // --start-timeout-s 2 each process gives up after 2 s, not after its own
+  // 60 s. The sim alone (no agent), then the planner and an agent (no sim).
+  const auto share = [](const std::string& name, const std::string& only, int domain) {
+    const std::string dir = fresh_dir(name);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = run_process({kBin, "run", kScenario, "--only", only, "--domain", std::to_string(domain),
+                                "--start-timeout-s", "2", "--out", dir, "--no-plot"},
+                               std::chrono::seconds(120));
+    const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_LT(took_s, 30.0) << r.output;
+    return dir;
+  };
+  const std::string sim = read_file(share("start-timeout-sim", "sim", kDomainBase + 8) + "/logs/sim.log");
+  EXPECT_NE(sim.find("start timeout after 2 s"), std::string::npos) << sim;
+  EXPECT_NE(sim.find("--start-timeout-s raises the bound"), std::string::npos) << sim;
+  const std::string dir = share("start-timeout-agent", "planner,agents=0", kDomainBase + 8);
+  const std::string planner = read_file(dir + "/logs/planner.log");
+  EXPECT_NE(planner.find("no initial swarm state from kairos-sim within 2 s"), std::string::npos) << planner;
+  const std::string agent = read_file(dir + "/logs/agent-0.log");
+  EXPECT_NE(agent.find("no plan within 2 s"), std::string::npos) << agent;
+}

@@ -5,7 +5,9 @@
 // KAIROS_TEST_FASTDDS): both vendors' headers are called kairos.h.
 #include <gtest/gtest.h>
 
+#include <set>
 #include <string>
+#include <type_traits>
 
 #include "kairos/dds/messages.hpp"
 #include "kairos/dds/pattern.hpp"
@@ -82,14 +84,32 @@ template <class P> void expect_round_trip(const P& p, const char* what) {
 
 }  // namespace
 
-TEST(WireBackend, EveryFieldOfEveryTopicTypeRoundTrips) {
-  for (std::uint64_t i : {0ull, 1ull, 7ull, 1234567ull}) {
-    expect_round_trip(pattern::make<msg::VehicleState>(i, 3), "VehicleState");
-    expect_round_trip(pattern::make<msg::Command>(i, 3), "Command");
-    expect_round_trip(pattern::make<msg::Plan>(i, 3), "Plan");
-    expect_round_trip(pattern::make<msg::SwarmState>(i, 3), "SwarmState");
-    expect_round_trip(pattern::make<msg::AgentStatus>(i, 3), "AgentStatus");
+// Types with a test pattern (pattern::fill): every topic type.
+template <class T, class = void> struct HasPattern : std::false_type {};
+template <class T>
+struct HasPattern<T, std::void_t<decltype(pattern::fill(std::declval<T&>(), 0, 1))>> : std::true_type {};
+
+// Round trip of pattern sample i if T is a topic type; returns whether it was.
+template <class T> bool round_trip_topic_type(std::uint64_t i, const char* name) {
+  if constexpr (HasPattern<T>::value) {
+    expect_round_trip(pattern::make<T>(i, 3), name);
+    return true;
+  } else {
+    return false;
   }
+}
+
+TEST(WireBackend, EveryFieldOfEveryTopicTypeRoundTrips) {
+  // Every type of the IDL (KAIROS_MSG_TYPES): a new topic type is covered
+  // once it has its pattern; only the nested types have none (next test).
+  std::set<std::string> without_pattern;
+  for (std::uint64_t i : {0ull, 1ull, 7ull, 1234567ull}) {
+#define KAIROS_T_ROUND_TRIP(S) \
+  if (!round_trip_topic_type<msg::S>(i, #S)) without_pattern.insert(#S);
+    KAIROS_MSG_TYPES(KAIROS_T_ROUND_TRIP)
+#undef KAIROS_T_ROUND_TRIP
+  }
+  EXPECT_EQ(without_pattern, (std::set<std::string>{"PlanPhase", "SwarmVehicle"}));
 }
 
 TEST(WireBackend, NestedTypesRoundTrip) {

@@ -37,6 +37,7 @@ using PP = msg::PlanPhase;
 using PL = msg::Plan;
 using SV = msg::SwarmVehicle;
 using SS = msg::SwarmState;
+using TF = msg::TargetFix;
 
 msg::VehicleState to_msg(std::uint32_t id, std::uint64_t step, double t_s, const core::VehicleState& x,
                          std::int64_t stamp_ns) {
@@ -248,6 +249,31 @@ msg::SwarmState to_swarm_chunk(std::uint32_t chunk, std::uint64_t step, double t
                              },
                          });
   return m;
+}
+
+msg::TargetFix to_msg(std::uint32_t target, std::uint64_t step, double t_s, const Eigen::Vector3d& fix_w,
+                      std::int64_t stamp_ns) {
+  msg::TargetFix m;
+  msg::for_each_field(m, Designated{
+                             [&](F<&TF::target>, auto& v) { v = target; },
+                             [&](F<&TF::step>, auto& v) { v = step; },
+                             [&](F<&TF::t_s>, auto& v) { v = t_s; },
+                             [&](F<&TF::p_w>, auto& v) { put3(v, fix_w); },
+                             [&](F<&TF::stamp_ns>, auto& v) { v = stamp_ns; },
+                         });
+  return m;
+}
+
+Eigen::Vector3d fix_position(const msg::TargetFix& m) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  msg::for_each_field(m, Designated{
+                             // Addressing and timing: the planner's business (it orders fixes by step).
+                             Ignore<&TF::target, &TF::step, &TF::t_s, &TF::stamp_ns>{},
+                             [&](F<&TF::p_w>, const auto& v) { p = get3(v); },
+                         });
+  if (!p.allFinite())
+    throw WireError("target fix of step " + std::to_string(m.step) + " has a non-finite position");
+  return p;
 }
 
 }  // namespace kairos::wire

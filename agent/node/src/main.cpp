@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     // with the step before.
     for (const scenario::Fault& f : s.faults)
       if (f.vehicle == id) {
-        const auto lost = static_cast<std::uint64_t>(std::llround(f.lost_at_s / s.dt_s));
+        const std::uint64_t lost = scenario::step_at(s, f.lost_at_s);
         o.last_step = std::min(o.last_step, lost > 0 ? lost - 1 : 0);
       }
   } catch (const std::exception& e) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <deque>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -15,6 +14,7 @@
 #include "kairos/node/common.hpp"
 #include "kairos/plan/catch_replanner.hpp"
 #include "kairos/wire/wire.hpp"
+#include "fix_queue.hpp"
 
 namespace kairos::planner_node {
 
@@ -48,9 +48,15 @@ void write_json(const std::string& path, const nlohmann::json& j) {
 class Replanning {
  public:
   Replanning(const scenario::Core& s, std::size_t n, dds::Participant& p, const std::string& out_dir)
-      : s_(s), n_(n), rp_(scenario::replanner_config(s), n), positions_(n, Eigen::Vector3d::Zero()), alive_(n, 1) {
+      : s_(s),
+        n_(n),
+        domain_(p.domain_id()),
+        rp_(scenario::replanner_config(s), n),
+        fixes_(s.fix_every_steps(), scenario::last_step(s)),
+        fix_every_(s.fix_every_steps()),
+        positions_(n, Eigen::Vector3d::Zero()),
+        alive_(n, 1) {
     if (s.target.moving()) target_r_ = dds::topics::kTarget.reader(p);
-    fix_every_ = s.fix_every_steps();
     target_csv_ = std::fopen((out_dir + "/target.csv").c_str(), "w");
     revisions_csv_ = std::fopen((out_dir + "/revisions.csv").c_str(), "w");
     if (!target_csv_ || !revisions_csv_) throw std::runtime_error("cannot write target.csv / revisions.csv in " + out_dir);
@@ -134,6 +140,7 @@ class Replanning {
   const Eigen::Vector3d& contact(std::size_t id) const { return contacts_[id]; }
   bool present(std::uint32_t id) const { return rp_.present(id); }
   std::uint32_t revisions() const { return revisions_; }
+  std::uint64_t refused_fixes() const { return fixes_.refused(); }
   double compute_max_s() const { return compute_max_s_; }
 
  private:
@@ -145,19 +152,22 @@ class Replanning {
     const std::uint64_t last_fix = k / fix_every_ * fix_every_;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     for (;;) {
-      while (auto f = target_r_.take_one()) pending_.push_back(*f);
-      while (!pending_.empty() && pending_.front().step <= k) {
-        const msg::TargetFix& f = pending_.front();
-        const double t = static_cast<double>(f.step) * s_.dt_s;
-        const Eigen::Vector3d z(f.p_w[0], f.p_w[1], f.p_w[2]);
-        rp_.on_fix(t, z);
-        const Eigen::Vector3d e = rp_.estimator().position_at(t);
-        std::fprintf(target_csv_, "%llu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", static_cast<unsigned long long>(f.step), t,
-                     z.x(), z.y(), z.z(), e.x(), e.y(), e.z());
-        folded_ = static_cast<std::int64_t>(f.step);
-        pending_.pop_front();
+      while (auto f = target_r_.take_one()) {
+        const std::string why = fixes_.offer(*f);
+        if (!why.empty() && fixes_.refused() == 1)
+          std::fprintf(stderr,
+                       "kairos-planner: ignored a target fix: %s (another writer on domain %d? only the first is "
+                       "named; counted in planner.json refused_fixes)\n",
+                       why.c_str(), domain_);
       }
-      if (!need || folded_ >= static_cast<std::int64_t>(last_fix)) return true;
+      while (const auto f = fixes_.pop_through(k)) {
+        const double t = static_cast<double>(f->step) * s_.dt_s;
+        rp_.on_fix(t, f->p_w);
+        const Eigen::Vector3d e = rp_.estimator().position_at(t);
+        std::fprintf(target_csv_, "%llu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", static_cast<unsigned long long>(f->step), t,
+                     f->p_w.x(), f->p_w.y(), f->p_w.z(), e.x(), e.y(), e.z());
+      }
+      if (!need || fixes_.popped_through() >= static_cast<std::int64_t>(last_fix)) return true;
       if (std::chrono::steady_clock::now() >= deadline) {
         std::fprintf(stderr,
                      "kairos-planner: the target fix of step %llu did not arrive within %.0f s (is kairos-sim running?)\n",
@@ -175,11 +185,11 @@ class Replanning {
 
   const scenario::Core& s_;
   std::size_t n_;
+  int domain_;
   plan::CatchReplanner rp_;
   dds::Reader<msg::TargetFix> target_r_;
-  std::uint64_t fix_every_ = 1;
-  std::deque<msg::TargetFix> pending_;
-  std::int64_t folded_ = -1;
+  FixQueue fixes_;
+  std::uint64_t fix_every_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<std::uint8_t> alive_;
   std::vector<Eigen::Vector3d> contacts_;
@@ -259,7 +269,7 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
 
   // 3. Watch the swarm: arrival error at t_b from the sample of the t_b step (or the nearest one).
   const double t_b = plans.vehicles.front().phases.empty() ? 0.0 : plans.vehicles.front().phases.front().t_tbg_end_s;
-  const std::uint64_t k_tb = static_cast<std::uint64_t>(std::llround(t_b / s.dt_s));
+  const std::uint64_t k_tb = scenario::step_at(s, t_b);
   std::vector<Arrival> arr(n);
   std::string end_reason = "completed";
   auto last_sample = std::chrono::steady_clock::now();
@@ -326,6 +336,7 @@ int run(const PlannerOptions& o, const std::atomic<bool>& stop) {
   if (replanning) {
     j["plan_revisions"] = replanning->revisions();
     j["revision_compute_max_s"] = replanning->compute_max_s();
+    j["refused_fixes"] = replanning->refused_fixes();
   }
   nlohmann::json vs = nlohmann::json::array();
   std::printf("kairos-planner: arrival at t_b = %.3f s (step %llu), %s\n", t_b, static_cast<unsigned long long>(k_tb),

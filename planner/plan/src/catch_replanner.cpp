@@ -8,7 +8,7 @@
 namespace kairos::plan {
 
 CatchReplanner::CatchReplanner(const ReplannerConfig& config, std::size_t n, const std::vector<std::uint32_t>& joining_later)
-    : config_(config), estimator_(config.estimator), present_(n, 1), late_(n, 0) {
+    : config_(config), estimator_(config.estimator), present_(n, 1), late_(n, 0), schedule_(schedule_of(config)) {
   if (!(config.dt_s > 0.0)) throw std::invalid_argument("replanner: dt must be positive");
   for (std::uint32_t id : joining_later) {
     if (id >= n) throw std::invalid_argument("replanner: joining vehicle " + std::to_string(id) + " does not exist");
@@ -19,23 +19,20 @@ CatchReplanner::CatchReplanner(const ReplannerConfig& config, std::size_t n, con
 void CatchReplanner::remove(std::uint32_t id) {
   if (id < present_.size() && present_[id]) {
     present_[id] = 0;
-    team_changed_ = true;
+    schedule_.team_changed();
   }
 }
 
 void CatchReplanner::add(std::uint32_t id) {
   if (id < present_.size() && !present_[id]) {
     present_[id] = 1;
-    team_changed_ = true;
+    schedule_.team_changed();
     joining_.push_back(id);
   }
 }
 
-bool CatchReplanner::due(std::uint64_t k) const {
-  if (team_changed_) return true;
-  if (config_.every_steps == 0 || k == 0 || k % config_.every_steps != 0) return false;
-  const double t = static_cast<double>(k) * config_.dt_s;
-  return t <= config_.mission.t_b_s - config_.freeze_s;
+RevisionSchedule schedule_of(const ReplannerConfig& config) {
+  return RevisionSchedule(config.every_steps, config.dt_s, config.mission.t_b_s, config.freeze_s);
 }
 
 Eigen::Vector3d CatchReplanner::predicted_target() const {
@@ -91,16 +88,14 @@ Revision CatchReplanner::replan(std::uint64_t k, const std::vector<Eigen::Vector
       r = replan_catch(config_.mission, at);
     }
   }
-  team_changed_ = false;
   joining_.clear();
-  ++plan_id_;
-  rev.plan_id = plan_id_;
+  rev.plan_id = schedule_.made();
   rev.t_s = at.t_now_s;
   rev.target_w = at.target_w;
   rev.planned_min_separation_m = r.plans.planned_min_separation_m;
   rev.separation_ok = at.ids.size() < 2 || r.plans.planned_min_separation_m >= config_.mission.safety_distance_m;
   for (std::size_t i = 0; i < at.ids.size(); ++i) {
-    r.plans.vehicles[i].plan_id = plan_id_;
+    r.plans.vehicles[i].plan_id = rev.plan_id;
     late_[at.ids[i]] = r.late_meeting[i];
     if (r.late_meeting[i]) rev.late_ids.push_back(at.ids[i]);
   }

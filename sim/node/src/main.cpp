@@ -9,6 +9,7 @@
 // timeout, 3 usage, 130 SIGINT/SIGTERM (files written up to that point).
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "kairos/node/common.hpp"
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
     o.vendor = dds::resolve_vendor(dds_flags.dds);
     o.domain = dds_flags.domain;
     o.security = node::security_for(dds_flags, security::sim_identity(), agents);
+    o.trace = std::getenv("KAIROS_SIM_DEBUG") != nullptr;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kairos-sim: %s\n", e.what());
     return node::kExitUsage;

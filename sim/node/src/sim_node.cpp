@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <thread>
 
@@ -52,7 +51,7 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop)
       initial_(scenario::initial_states(o_.scenario, o_.agents, o_.seed)),
       world_(std::make_unique<world::World>(shard_world(scenario::world_config(o_.scenario, initial_, o_.seed), ids_))),
       transport_(o_.vendor, o_.domain, o_.agents, o_.scenario.dt_s, envelope_for(o_.scenario.airframe), o_.playout_steps,
-                 o_.security, o_.shard),
+                 o_.security, o_.shard, o_.trace),
       detector_(n_, loss_policy(o_.mode, o_.step_timeout_ms)),
       stats_(n_, !o_.latency_out.empty(), static_cast<std::size_t>(steps_ + 1) * n_),
       commands_(n_),
@@ -68,12 +67,11 @@ SimNode::SimNode(SimOptions o, const std::atomic<bool>& stop)
   for (const scenario::Fault& f : scenario::faults_for(o_.scenario, o_.agents)) {
     const auto it = std::find(ids_.begin(), ids_.end(), f.vehicle);
     if (it != ids_.end())
-      faults_.emplace_back(static_cast<std::uint64_t>(std::llround(f.lost_at_s / o_.scenario.dt_s)),
+      faults_.emplace_back(scenario::step_at(o_.scenario, f.lost_at_s),
                            static_cast<std::size_t>(it - ids_.begin()));
   }
-  if (o_.mode == Mode::kLockstep) mirror_.emplace(scenario::replanner_config(o_.scenario), o_.agents);
+  if (o_.mode == Mode::kLockstep) schedule_.emplace(plan::schedule_of(scenario::replanner_config(o_.scenario)));
   if (o_.scenario.target.moving() && o_.shard.index == 0) transport_.enable_target();
-  positions_.assign(o_.agents, Eigen::Vector3d::Zero());
 }
 
 void SimNode::publish_states(std::uint64_t k, const std::vector<char>& to) {
@@ -109,25 +107,20 @@ bool SimNode::before_states(std::uint64_t k, const std::function<void()>& record
     world_->stop_motors(i);
     recorder_->remove(i);
     detector_.remove(i);
+    leave_team(i);
     removed_[i] = 1;
-    if (mirror_) mirror_->remove(ids_[i]);
     std::fprintf(stderr, "kairos-sim: [%.3f s] vehicle %u out at t = %.3f s (step %llu): scripted fault, motors stopped\n",
                  node::uptime_s(), ids_[i], world_->time_s(), static_cast<unsigned long long>(k));
   }
   if (const auto z = world_->measure_target(); z && o_.shard.index == 0) transport_.publish_target(k, world_->time_s(), *z);
-  if (!mirror_ || !mirror_->due(k)) return true;
+  if (!schedule_ || !schedule_->due(k)) return true;
+  bool anyone = false;
+  for (std::size_t i = 0; i < n_; ++i) anyone = anyone || in_team(i);
+  if (!anyone) return true;  // nobody left to plan for: the planner makes no revision
   record_first();
+  const std::uint32_t expected = schedule_->made();
   std::vector<core::VehicleState> truth(n_);
-  for (std::size_t i = 0; i < n_; ++i) {
-    truth[i] = world_->truth(i);
-    positions_[ids_[i]] = truth[i].p_w;
-  }
-  std::uint32_t expected = 0;
-  try {
-    expected = mirror_->replan(k, positions_).plan_id;
-  } catch (const std::invalid_argument&) {
-    return true;  // nobody left to plan for
-  }
+  for (std::size_t i = 0; i < n_; ++i) truth[i] = world_->truth(i);
   // The planner's input: the true states of step k (best effort: re-sent
   // until the revision is here).
   const std::int64_t input_ns = dds::monotonic_ns();
@@ -155,7 +148,7 @@ bool SimNode::before_states(std::uint64_t k, const std::function<void()>& record
     transport_.wait_plans(std::min<std::int64_t>({next_resend - now, kMaxWaitNs, input_ns + step_timeout_ns_ - now}));
   }
   stamp_plan_ = expected;
-  if (std::getenv("KAIROS_SIM_DEBUG"))
+  if (o_.trace)
     std::fprintf(stderr, "kairos-sim: [%.3f s] revision %u of step %llu in after %.3f ms\n", node::uptime_s(), expected,
                  static_cast<unsigned long long>(k), 1e-6 * static_cast<double>(dds::monotonic_ns() - input_ns));
   return true;
@@ -187,7 +180,7 @@ void SimNode::detect_locked(std::uint64_t k, std::int64_t now_ns) {
   for (const loss::Loss& l : detector_.evaluate(now_ns)) {
     VehicleLoss& v = loss_[l.vehicle];
     world_->stop_motors(l.vehicle);
-    if (mirror_) mirror_->remove(ids_[l.vehicle]);  // the planner sees it in the swarm's alive flags: re-planned next step
+    leave_team(l.vehicle);  // the planner sees it in the swarm's alive flags: re-planned next step
     v.lost = true;
     const CommandSlot& sl = transport_.slot(l.vehicle);
     if (l.cause == loss::Cause::kDied)
@@ -421,7 +414,7 @@ int SimNode::run() {
   {
     const auto& p0 = vplans.front();
     const double t_b = p0.phases.empty() ? 0.0 : p0.phases.front().t_tbg_end_s;
-    k_tb_ = static_cast<std::uint64_t>(std::llround(t_b / s.dt_s));
+    k_tb_ = scenario::step_at(s, t_b);
   }
   record::RecorderOptions ro;
   ro.csv_path = o_.out_dir + "/trajectory.csv";

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "kairos/dds/dds.hpp"
-#include "kairos/plan/catch_replanner.hpp"
+#include "kairos/plan/revision_schedule.hpp"
 #include "kairos/loss/loss_detector.hpp"
 #include "kairos/record/metrics_json.hpp"
 #include "kairos/record/recorder.hpp"
@@ -53,6 +53,9 @@ struct SimOptions {
   /// (shard.hpp); metrics.json then holds those vehicles and a "shard"
   /// object, and positions.bin the true positions for the launcher's merge.
   ShardSpec shard;
+  /// Trace the gate's waits and every liveliness event on stderr
+  /// (KAIROS_SIM_DEBUG=1, read once by main).
+  bool trace = false;
 };
 
 class SimNode {
@@ -88,13 +91,20 @@ class SimNode {
   // Re-planning (scenario replans(): a moving target or scripted faults).
   /// Step k, measured, before its states go out: the scripted faults of k,
   /// the target's fix of k and, in lockstep, the gate: when a revision is due
-  /// at k (mirror_), the swarm sample of k goes to the planner and the states
+  /// at k (schedule_), the swarm sample of k goes to the planner and the states
   /// of k wait (bounded) until the sim holds that revision for every vehicle
   /// present; they are stamped with it. Records step k - 1 first when it
   /// changes what the recorder holds. False: the revision never came.
   bool before_states(std::uint64_t k, const std::function<void()>& record_previous);
   /// Plan revisions received: to the recorder (their step's figures).
   void take_revisions();
+  /// Vehicle i in the planner's team: not out by a fault, not lost.
+  bool in_team(std::size_t i) const { return !removed_[i] && !loss_[i].lost; }
+  /// Vehicle i leaves the team (a fault or a loss): a revision is due, as in
+  /// CatchReplanner::remove; a second leave changes nothing.
+  void leave_team(std::size_t i) {
+    if (schedule_ && in_team(i)) schedule_->team_changed();
+  }
 
   SimOptions o_;
   const std::atomic<bool>& stop_;
@@ -125,12 +135,11 @@ class SimNode {
   bool replans_ = false;
   std::vector<std::pair<std::uint64_t, std::size_t>> faults_;  // (step, local index)
   std::vector<char> removed_;                   // out by a scripted fault (not lost, owes no command)
-  std::optional<plan::CatchReplanner> mirror_;  // lockstep: which steps a revision is due at and its plan_id
+  std::optional<plan::RevisionSchedule> schedule_;  // lockstep: the planner's calendar (which step, which plan_id)
   std::vector<std::uint32_t> flown_plan_;       // newest plan_id handed to the recorder
   std::uint32_t stamp_plan_ = 0;                // the plan_id states are stamped with
   bool gate_failed_ = false;
   Eigen::Vector3d target_k_ = Eigen::Vector3d::Zero();  // the target's true position at the step being recorded
-  std::vector<Eigen::Vector3d> positions_;      // by id, for the mirror
 };
 
 }  // namespace kairos::sim_node

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 
 #include "kairos/dds/topics.hpp"
 #include "kairos/node/common.hpp"
@@ -35,7 +34,7 @@ const char* phase_name(std::uint8_t p) {
 }  // namespace
 
 Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
-                     std::uint64_t playout_steps, const dds::Security& security, const ShardSpec& shard)
+                     std::uint64_t playout_steps, const dds::Security& security, const ShardSpec& shard, bool trace)
     : shard_(shard),
       n_total_(vehicles),
       ids_(shard_ids(shard, vehicles)),
@@ -113,8 +112,8 @@ Transport::Transport(dds::Vendor vendor, int domain, std::size_t vehicles, doubl
       }
     }
   });
-  status_r_.on_liveliness([this](const dds::LivelinessStatus& ls) {
-    if (std::getenv("KAIROS_SIM_DEBUG"))
+  status_r_.on_liveliness([this, trace](const dds::LivelinessStatus& ls) {
+    if (trace)
       std::fprintf(stderr, "kairos-sim: [%.3f s] liveliness alive=%d not_alive=%d (changes %+d %+d)\n", node::uptime_s(),
                    ls.alive_count, ls.not_alive_count, ls.alive_count_change, ls.not_alive_count_change);
     {
@@ -170,13 +169,7 @@ void Transport::publish_states(std::uint64_t k, const std::vector<core::VehicleS
 void Transport::enable_target() { target_w_ = dds::topics::kTarget.writer(*p_); }
 
 void Transport::publish_target(std::uint64_t k, double t_s, const Eigen::Vector3d& fix_w) {
-  msg::TargetFix m;
-  m.target = 0;
-  m.step = k;
-  m.t_s = t_s;
-  for (int a = 0; a < 3; ++a) m.p_w[static_cast<std::size_t>(a)] = fix_w[a];
-  m.stamp_ns = dds::monotonic_ns();
-  target_w_.write(m);
+  target_w_.write(wire::to_msg(0, k, t_s, fix_w, dds::monotonic_ns()));
 }
 
 std::vector<msg::Plan> Transport::take_plans() {
@@ -280,7 +273,8 @@ int Transport::start(const std::vector<core::VehicleState>& initial_all, double 
       }
       if (!unmatched.empty()) why += " state/command topics of vehicle(s) " + id_list(unmatched) + " not matched;";
       why.pop_back();
-      std::fprintf(stderr, "kairos-sim: start timeout after %.0f s on domain %d:%s\n", timeout_s, domain_, why.c_str());
+      std::fprintf(stderr, "kairos-sim: start timeout after %.0f s on domain %d:%s (--start-timeout-s raises the bound)\n",
+                   timeout_s, domain_, why.c_str());
       return node::kExitMiddleware;
     }
     plan_r_.wait_for_data(10ms);

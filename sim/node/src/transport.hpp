@@ -33,8 +33,10 @@ class Transport {
   /// everywhere below (slot(i), to[i], ...); ids()[i] is vehicle i's id.
   /// Commands outside `envelope` are rejected (command_slot.hpp).
   /// playout_steps > 0: every slot keeps a playout ring (command_slot.hpp).
+  /// trace: every liveliness event on stderr.
   Transport(dds::Vendor vendor, int domain, std::size_t vehicles, double dt_s, CommandEnvelope envelope,
-            std::uint64_t playout_steps = 0, const dds::Security& security = {}, const ShardSpec& shard = {});
+            std::uint64_t playout_steps = 0, const dds::Security& security = {}, const ShardSpec& shard = {},
+            bool trace = false);
   ~Transport();
   Transport(const Transport&) = delete;
   Transport& operator=(const Transport&) = delete;

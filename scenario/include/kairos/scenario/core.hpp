@@ -162,6 +162,9 @@ plan::ReplannerConfig replanner_config(const Core& s);
 
 /// Last step index of a run: duration / dt (every process computes it so).
 std::uint64_t last_step(const Core& s);
+/// The step a time of the run falls on (the nearest): a fault's lost_at_s, a
+/// join's at_s, t_b. Every process converts these times with this one rule.
+std::uint64_t step_at(const Core& s, double t_s);
 /// trajectory.csv decimation: every n-th step. `log_hz` > 0 is the user's
 /// rate; otherwise the scenario's, thinned to 100 Hz above 16 vehicles and to
 /// 2 Hz above 100, so that a large swarm's run directory stays small.

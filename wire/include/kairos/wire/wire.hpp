@@ -54,6 +54,14 @@ PlanHeader header_of(const msg::Plan& m);
 msg::Phase to_msg(const plan::Phase& ph);
 plan::Phase from_msg(const msg::Phase& m);
 
+// --- target fix ------------------------------------------------------------
+/// The sim's noisy fix of target `target` (0: the catch's balloon) at step k.
+msg::TargetFix to_msg(std::uint32_t target, std::uint64_t step, double t_s, const Eigen::Vector3d& fix_w,
+                      std::int64_t stamp_ns = 0);
+/// The fix's position. Throws WireError when it is not finite: no estimator
+/// may fold such a fix in (it would make every later plan NaN).
+Eigen::Vector3d fix_position(const msg::TargetFix& m);
+
 // --- swarm (true states, chunks of 32) --------------------------------------
 msg::SwarmVehicle to_swarm_vehicle(std::uint32_t id, bool alive, const core::VehicleState& x);
 core::VehicleState from_swarm_vehicle(const msg::SwarmVehicle& v);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "kairos/plan/mission.hpp"
+#include "kairos/plan/revision_schedule.hpp"
 #include "kairos/plan/target_estimator.hpp"
 
 namespace kairos::plan {
@@ -25,6 +26,10 @@ struct ReplannerConfig {
   std::uint64_t every_steps = 0;
   double freeze_s = 0.5;
 };
+
+/// The revision calendar of a planner built from `config` (a lockstep sim
+/// keeps this one alone).
+RevisionSchedule schedule_of(const ReplannerConfig& config);
 
 /// One plan revision for the vehicles present.
 struct Revision {
@@ -61,9 +66,8 @@ class CatchReplanner {
   void remove(std::uint32_t id);
   void add(std::uint32_t id);
 
-  /// True at step k when a revision is due: a team change since the last
-  /// one, or a timed re-plan (k a multiple of every_steps, 0 < t <= t_b - freeze).
-  bool due(std::uint64_t k) const;
+  /// True at step k when a revision is due (RevisionSchedule::due).
+  bool due(std::uint64_t k) const { return schedule_.due(k); }
   /// The next revision at step k from the current positions (index = id; only
   /// the present vehicles' are read). Throws std::invalid_argument when no
   /// vehicle is present.
@@ -75,16 +79,15 @@ class CatchReplanner {
   bool present(std::uint32_t id) const { return id < present_.size() && present_[id] != 0; }
   /// The last revision gave vehicle `id` a meeting after t_b.
   bool late(std::uint32_t id) const { return id < late_.size() && late_[id] != 0; }
-  std::uint32_t plan_id() const { return plan_id_; }
+  std::uint32_t plan_id() const { return schedule_.plan_id(); }
 
  private:
   ReplannerConfig config_;
   TargetEstimator estimator_;
   std::vector<char> present_;
   std::vector<char> late_;  ///< per id: its meeting is after t_b (kept by later revisions)
-  bool team_changed_ = false;
+  RevisionSchedule schedule_;
   std::vector<std::uint32_t> joining_;  ///< vehicles that joined since the last revision
-  std::uint32_t plan_id_ = 1;
 };
 
 }  // namespace kairos::plan
