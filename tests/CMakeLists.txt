@@ -91,7 +91,10 @@ function(kairos_process_test name)
   if(A_FILTER)
     set(_filter TEST_FILTER "${A_FILTER}")
   endif()
-  gtest_discover_tests(${name} ${_filter} PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${_timeout} ${A_PROPERTIES})
+  # NO_PRETTY_VALUES: a value-parameterized case is named by its test's name
+  # generator (e.g. LockstepReplan.<case>/cyclone), without "# GetParam() = ...".
+  gtest_discover_tests(${name} ${_filter} NO_PRETTY_VALUES PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${_timeout}
+                       ${A_PROPERTIES})
 endfunction()
 
 foreach(dir unit inprocess dds system distributed bench boundaries install record security)

@@ -5,23 +5,17 @@
 #include <algorithm>
 #include <fstream>
 
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
+using namespace kairos::test;
 
 namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kScenarios = KAIROS_SCENARIO_DIR;
-
 // Flies scenarios/catch.yaml with --controller `type`; checks exit 0 and each
 // vehicle's e(t_b) and RMS after t_b against the scenario's success section
 // (5 mm each: scenarios/catch.yaml).
 void expect_catch_succeeds(const std::string& type) {
   const std::string dir = fresh_dir("controller-" + type);
-  const auto p = run_process({kBin, "run", kScenarios + "/catch.yaml", "--inprocess", "--controller", type, "--out", dir,
+  const auto p = run_process({kBin, "run", kCatch, "--inprocess", "--controller", type, "--out", dir,
                               "--no-plot"},
                              std::chrono::seconds(240));
   ASSERT_EQ(p.exit_code, 0) << p.output;
@@ -45,7 +39,7 @@ TEST(Controllers, TheTwoControllersFlyDifferently) {
   // --controller really reaches the pilots: the trajectories differ.
   const std::string a = fresh_dir("controller-diff-smc"), b = fresh_dir("controller-diff-lee");
   for (const auto& [dir, type] : {std::pair{a, "smc_tbg"}, std::pair{b, "lee"}}) {
-    const auto p = run_process({kBin, "run", kScenarios + "/catch.yaml", "--inprocess", "--controller", type, "--out",
+    const auto p = run_process({kBin, "run", kCatch, "--inprocess", "--controller", type, "--out",
                                 dir, "--no-plot", "--log-hz", "10"},
                                std::chrono::seconds(240));
     ASSERT_EQ(p.exit_code, 0) << p.output;
@@ -55,12 +49,12 @@ TEST(Controllers, TheTwoControllersFlyDifferently) {
 
 TEST(Controllers, AnUnknownControllerIsOneLineWithExitCode3) {
   const std::string dir = fresh_dir("controller-bad");
-  auto r = run_process({kBin, "run", kScenarios + "/catch.yaml", "--inprocess", "--controller", "pid", "--out", dir},
+  auto r = run_process({kBin, "run", kCatch, "--inprocess", "--controller", "pid", "--out", dir},
                        std::chrono::seconds(30));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("--controller"), std::string::npos) << r.output;
 
-  std::string text = read_file(kScenarios + "/catch.yaml");
+  std::string text = read_file(kCatch);
   const std::string key = "type: smc_tbg";
   ASSERT_NE(text.find(key), std::string::npos);
   text.replace(text.find(key), key.size(), "type: pid");

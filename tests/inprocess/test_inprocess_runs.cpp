@@ -6,23 +6,11 @@
 #include <cstdio>
 #include <fstream>
 
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
+using namespace kairos::test;
 
 namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kScenarios = KAIROS_SCENARIO_DIR;
-
-struct RunResult {
-  kairos::test::ProcessResult proc;
-  nlohmann::json metrics;
-  std::string dir;
-};
-
 RunResult run(const std::string& name, const std::string& scenario, std::vector<std::string> extra = {}, bool plot = false) {
   RunResult r;
   r.dir = fresh_dir(name);
@@ -36,7 +24,7 @@ RunResult run(const std::string& name, const std::string& scenario, std::vector<
 }  // namespace
 
 TEST(InProcess, CatchBringsBothVehiclesWithin5mmOfTheirContactPointsAtTb) {
-  const RunResult r = run("catch", kScenarios + "/catch.yaml", {}, /*plot=*/true);
+  const RunResult r = run("catch", kCatch, {}, /*plot=*/true);
   ASSERT_EQ(r.proc.exit_code, 0) << r.proc.output;
   const auto& m = r.metrics;
   EXPECT_EQ(m["agents"], 2);
@@ -58,7 +46,7 @@ TEST(InProcess, CatchBringsBothVehiclesWithin5mmOfTheirContactPointsAtTb) {
 }
 
 TEST(InProcess, EightVehicleCatchKeepsTheSafetyDistanceAndArrivesWithin5mm) {
-  const RunResult r = run("catch8", kScenarios + "/catch.yaml", {"--agents", "8"});
+  const RunResult r = run("catch8", kCatch, {"--agents", "8"});
   ASSERT_EQ(r.proc.exit_code, 0) << r.proc.output;
   ASSERT_EQ(r.metrics["vehicles"].size(), 8u);
   for (const auto& v : r.metrics["vehicles"]) EXPECT_LE(v["arrival_error_m"].get<double>(), 0.005) << v.dump();
@@ -85,9 +73,9 @@ TEST(InProcess, LoopsInBothVerticalPlanesFlipFourTimesWithin1cmRms) {
 }
 
 TEST(InProcess, SameSeedWritesTheSameBytesAndAnotherSeedDoesNot) {
-  const RunResult a = run("det-a", kScenarios + "/catch.yaml", {"--seed", "7"});
-  const RunResult b = run("det-b", kScenarios + "/catch.yaml", {"--seed", "7"});
-  const RunResult c = run("det-c", kScenarios + "/catch.yaml", {"--seed", "8"});
+  const RunResult a = run("det-a", kCatch, {"--seed", "7"});
+  const RunResult b = run("det-b", kCatch, {"--seed", "7"});
+  const RunResult c = run("det-c", kCatch, {"--seed", "8"});
   ASSERT_EQ(a.proc.exit_code, 0) << a.proc.output;
   const std::string ta = read_file(a.dir + "/trajectory.csv");
   EXPECT_GT(ta.size(), 1000000u);
@@ -111,15 +99,15 @@ TEST(InProcess, BadInputIsOneLineWithExitCode3) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.output.find("cannot read the scenario file"), std::string::npos) << r.output;
 
-  r = run_process({kBin, "run", kScenarios + "/catch.yaml", "--inprocess", "--seed", "x1"}, std::chrono::seconds(30));
+  r = run_process({kBin, "run", kCatch, "--inprocess", "--seed", "x1"}, std::chrono::seconds(30));
   EXPECT_EQ(r.exit_code, 3);
-  r = run_process({kBin, "run", kScenarios + "/catch.yaml", "--inprocess", "--agents", "0"}, std::chrono::seconds(30));
+  r = run_process({kBin, "run", kCatch, "--inprocess", "--agents", "0"}, std::chrono::seconds(30));
   EXPECT_EQ(r.exit_code, 3);
 }
 
 TEST(InProcess, UnmetCriterionExitsWith1AndKeepsTheData) {
   const std::string dir = fresh_dir("strict");
-  std::string text = read_file(kScenarios + "/catch.yaml");
+  std::string text = read_file(kCatch);
   const std::string key = "arrival_error_max_m: 0.005";
   text.replace(text.find(key), key.size(), "arrival_error_max_m: 1.0e-9");
   {
@@ -140,7 +128,7 @@ TEST(InProcess, UnmetCriterionExitsWith1AndKeepsTheData) {
 // step-by-step sum of b3's rotation vector would count 1 turn here).
 TEST(InProcess, ALongCatchAndCircleHasNoFlips) {
   const std::string dir = fresh_dir("long-circle");
-  std::string text = read_file(kScenarios + "/catch.yaml");
+  std::string text = read_file(kCatch);
   for (const auto& [key, value] : {std::pair<std::string, std::string>{"duration_s: 12.0", "duration_s: 3000.0"},
                                    {"log_hz: 1000", "log_hz: 1"}}) {
     ASSERT_NE(text.find(key), std::string::npos) << key;

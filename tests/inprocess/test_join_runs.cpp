@@ -10,24 +10,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
+using namespace kairos::test;
 
 namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kScenarios = KAIROS_SCENARIO_DIR;
 constexpr double kTb = 5.0;
 constexpr double kArrivalMax = 0.005;  // the target: every e(t_b) <= 5 mm
-
-struct RunResult {
-  kairos::test::ProcessResult proc;
-  nlohmann::json metrics;
-  std::string dir;
-};
 
 // catch-join.yaml with vehicle `joiner` joining at `at_s`, flown by `agents`.
 RunResult run_join(const std::string& name, const std::string& at_s, std::uint32_t joiner = 3, std::size_t agents = 4) {

@@ -3,23 +3,11 @@
 // four-vehicle catch losing vehicle 3 at t = 2 s; judged on metrics.json.
 #include <gtest/gtest.h>
 
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
+using namespace kairos::test;
 
 namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kScenarios = KAIROS_SCENARIO_DIR;
-
-struct RunResult {
-  kairos::test::ProcessResult proc;
-  nlohmann::json metrics;
-  std::string dir;
-};
-
 RunResult run(const std::string& name, const std::string& scenario, std::vector<std::string> extra = {}) {
   RunResult r;
   r.dir = fresh_dir(name);

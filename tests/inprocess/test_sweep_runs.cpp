@@ -7,18 +7,12 @@
 #include <fstream>
 
 #include "kairos/sweep/sweep.hpp"
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
+using namespace kairos::test;
 
 namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kCatch = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
-
-kairos::test::ProcessResult sweep(const std::vector<std::string>& args) {
+ProcessResult sweep(const std::vector<std::string>& args) {
   std::vector<std::string> argv{kBin, "sweep"};
   argv.insert(argv.end(), args.begin(), args.end());
   return run_process(argv, std::chrono::seconds(240));

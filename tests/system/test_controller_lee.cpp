@@ -3,26 +3,17 @@
 // run byte for byte (the wire is unchanged; both call the same Pilot).
 #include <gtest/gtest.h>
 
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
-
-namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kScenario = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
-constexpr int kDomain = KAIROS_TEST_DOMAIN_BASE;  // one id, reserved by tests/system/CMakeLists.txt
-}  // namespace
+using namespace kairos::test;
 
 TEST(LauncherLee, LockstepCatchWithLeeSucceedsAndEqualsTheInProcessLeeRunByteForByte) {
   const std::string in = fresh_dir("lee-inprocess"), ls = fresh_dir("lee-lockstep");
-  const auto a = run_process({kBin, "run", kScenario, "--inprocess", "--controller", "lee", "--no-plot", "--out", in},
+  const auto a = run_process({kBin, "run", kCatch, "--inprocess", "--controller", "lee", "--no-plot", "--out", in},
                              std::chrono::seconds(120));
   ASSERT_EQ(a.exit_code, 0) << a.output;
-  const auto b = run_process({kBin, "run", kScenario, "--controller", "lee", "--no-plot", "--out", ls, "--domain",
-                              std::to_string(kDomain)},
+  const auto b = run_process({kBin, "run", kCatch, "--controller", "lee", "--no-plot", "--out", ls, "--domain",
+                              std::to_string(kDomainBase)},
                              std::chrono::seconds(240));
   ASSERT_EQ(b.exit_code, 0) << b.output;
   const auto m = read_json(ls + "/metrics.json");

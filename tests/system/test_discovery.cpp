@@ -16,31 +16,11 @@
 #include <thread>
 #include <vector>
 
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::ProcessResult;
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
+using namespace kairos::test;
 
 namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kProbe = KAIROS_PROBE_BIN;
-const std::string kCatch = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
-constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;  // 7 ids, reserved by tests/system/CMakeLists.txt
-
-std::vector<std::string> vendors() {
-  std::vector<std::string> v;
-#ifdef KAIROS_TEST_CYCLONE
-  v.push_back("cyclone");
-#endif
-#ifdef KAIROS_TEST_FASTDDS
-  v.push_back("fastdds");
-#endif
-  return v;
-}
-
 std::string domain(int offset) { return std::to_string(kDomainBase + offset); }
 
 int count_lines(const std::string& s) {

@@ -12,30 +12,17 @@
 #include <set>
 #include <thread>
 
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
+using namespace kairos::test;
 
-namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kScenario = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
 // Each test uses its own domain, kDomainBase + 0..11 (reserved for this binary by
 // tests/system/CMakeLists.txt), so that ctest can run them in parallel.
-constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;
-
-struct LaunchResult {
-  kairos::test::ProcessResult proc;
-  nlohmann::json metrics;
-  std::string dir;
-};
-
-LaunchResult kairos_run(const std::string& name, std::vector<std::string> extra, int timeout_s = 240) {
-  LaunchResult r;
+namespace {
+RunResult kairos_run(const std::string& name, std::vector<std::string> extra, int timeout_s = 240) {
+  RunResult r;
   r.dir = fresh_dir(name);
-  std::vector<std::string> argv{kBin, "run", kScenario, "--out", r.dir, "--no-plot"};
+  std::vector<std::string> argv{kBin, "run", kCatch, "--out", r.dir, "--no-plot"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   r.proc = run_process(argv, std::chrono::seconds(timeout_s));
   r.metrics = read_json(r.dir + "/metrics.json");
@@ -46,7 +33,7 @@ LaunchResult kairos_run(const std::string& name, std::vector<std::string> extra,
 const std::string& reference_csv() {
   static const std::string csv = [] {
     const std::string dir = fresh_dir("reference");
-    run_process({kBin, "run", kScenario, "--inprocess", "--no-plot", "--out", dir}, std::chrono::seconds(120));
+    run_process({kBin, "run", kCatch, "--inprocess", "--no-plot", "--out", dir}, std::chrono::seconds(120));
     return read_file(dir + "/trajectory.csv");
   }();
   return csv;
@@ -77,7 +64,7 @@ std::set<std::string> dev_shm() {
   return names;
 }
 
-void expect_catch(const LaunchResult& r, double tol_m) {
+void expect_catch(const RunResult& r, double tol_m) {
   ASSERT_TRUE(r.metrics.is_object()) << r.proc.output;
   ASSERT_EQ(r.metrics["vehicles"].size(), 2u);
   for (const auto& v : r.metrics["vehicles"]) EXPECT_LE(v["arrival_error_m"].get<double>(), tol_m) << v.dump();
@@ -85,7 +72,7 @@ void expect_catch(const LaunchResult& r, double tol_m) {
 
 void lockstep_matches_inprocess(const std::string& name, std::vector<std::string> vendor_args, int domain) {
   vendor_args.insert(vendor_args.end(), {"--domain", std::to_string(domain)});
-  const LaunchResult r = kairos_run(name, vendor_args);
+  const RunResult r = kairos_run(name, vendor_args);
   ASSERT_EQ(r.proc.exit_code, 0) << r.proc.output;
   expect_catch(r, 0.005);
   EXPECT_EQ(r.metrics["mode"], "lockstep");
@@ -107,7 +94,7 @@ TEST(Launcher, MixedVendorsSimOnFastDdsAgentsOnCycloneEqualTheInProcessRun) {
 }
 
 TEST(Launcher, EightAgentsInLockstepArriveWithin5mmKeepTheSafetyDistanceAndMissNoCommand) {
-  const LaunchResult r = kairos_run("ls-8", {"--agents", "8", "--domain", std::to_string(kDomainBase + 3)});
+  const RunResult r = kairos_run("ls-8", {"--agents", "8", "--domain", std::to_string(kDomainBase + 3)});
   ASSERT_EQ(r.proc.exit_code, 0) << r.proc.output;
   ASSERT_EQ(r.metrics["vehicles"].size(), 8u);
   for (const auto& v : r.metrics["vehicles"]) {
@@ -122,7 +109,7 @@ TEST(Launcher, EightAgentsInLockstepArriveWithin5mmKeepTheSafetyDistanceAndMissN
 TEST(LauncherRealtime, CatchOnEachVendorArrivesWithin1cmAndReportsCommandAges) {
   int domain = kDomainBase + 4;
   for (const char* v : {"cyclone", "fastdds"}) {
-    const LaunchResult r = kairos_run(std::string("rt-") + v, {"--mode", "realtime", "--dds", v, "--domain", std::to_string(domain++)});
+    const RunResult r = kairos_run(std::string("rt-") + v, {"--mode", "realtime", "--dds", v, "--domain", std::to_string(domain++)});
     ASSERT_EQ(r.proc.exit_code, 0) << r.proc.output;
     expect_catch(r, 0.01);
     EXPECT_EQ(r.metrics["mode"], "realtime");
@@ -139,12 +126,12 @@ TEST(Launcher, AnAgentStartedOneSecondLateStillGetsThePlanAndArrivesOnTime) {
   const std::string dir = fresh_dir("late");
   pid_t first = fork();
   if (first == 0) {
-    execl(kBin.c_str(), kBin.c_str(), "run", kScenario.c_str(), "--only", "sim,planner,agents=0", "--domain",
+    execl(kBin.c_str(), kBin.c_str(), "run", kCatch.c_str(), "--only", "sim,planner,agents=0", "--domain",
           std::to_string(domain).c_str(), "--out", dir.c_str(), "--no-plot", static_cast<char*>(nullptr));
     _exit(127);
   }
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  const auto late = run_process({kBin, "run", kScenario, "--only", "agents=1", "--domain", std::to_string(domain), "--out",
+  const auto late = run_process({kBin, "run", kCatch, "--only", "agents=1", "--domain", std::to_string(domain), "--out",
                                  dir + "/late-agent", "--no-plot"},
                                 std::chrono::seconds(180));
   int status = 0;
@@ -164,7 +151,7 @@ TEST(Launcher, AnAgentStartedOneSecondLateStillGetsThePlanAndArrivesOnTime) {
 
 TEST(Launcher, SigkillOfOneAgentAtTwoSecondsLosesOnlyThatVehicleAndLeavesNoOrphans) {
   const int domain = kDomainBase + 7;
-  const LaunchResult r = kairos_run("kill", {"--fault", "1:kill-at-step:2000", "--domain", std::to_string(domain)});
+  const RunResult r = kairos_run("kill", {"--fault", "1:kill-at-step:2000", "--domain", std::to_string(domain)});
   EXPECT_EQ(r.proc.exit_code, 1) << r.proc.output;
   ASSERT_TRUE(r.metrics.is_object()) << r.proc.output;
   const auto& v0 = r.metrics["vehicles"][0];
@@ -183,7 +170,7 @@ TEST(Launcher, SigkillOfOneAgentAtTwoSecondsLosesOnlyThatVehicleAndLeavesNoOrpha
 // timed out, whichever vendor each side runs.
 void sigkilled_agent_is_named_dead(const std::string& name, const std::string& sim_vendor,
                                    const std::string& agent_vendor, int domain) {
-  const LaunchResult r = kairos_run(name, {"--fault", "1:kill-at-step:2000", "--dds-sim", sim_vendor, "--dds-planner",
+  const RunResult r = kairos_run(name, {"--fault", "1:kill-at-step:2000", "--dds-sim", sim_vendor, "--dds-planner",
                                            sim_vendor, "--dds-agents", agent_vendor, "--domain", std::to_string(domain)});
   EXPECT_EQ(r.proc.exit_code, 1) << r.proc.output;
   ASSERT_TRUE(r.metrics.is_object()) << r.proc.output;
@@ -209,7 +196,7 @@ TEST(Launcher, CtrlCStopsEveryChildWithinTwoSecondsAndKeepsTheData) {
   const std::set<std::string> shm_before = dev_shm();
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(kBin.c_str(), kBin.c_str(), "run", kScenario.c_str(), "--mode", "realtime", "--domain",
+    execl(kBin.c_str(), kBin.c_str(), "run", kCatch.c_str(), "--mode", "realtime", "--domain",
           std::to_string(domain).c_str(), "--out", dir.c_str(), "--no-plot", static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -239,7 +226,7 @@ TEST(Launcher, CtrlCStopsEveryChildWithinTwoSecondsAndKeepsTheData) {
 }
 
 TEST(Launcher, UnknownVendorIsOneLineListingTheAvailableOnes) {
-  const auto r = run_process({kBin, "run", kScenario, "--dds", "opensplice"}, std::chrono::seconds(30));
+  const auto r = run_process({kBin, "run", kCatch, "--dds", "opensplice"}, std::chrono::seconds(30));
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.output.find("unknown DDS vendor 'opensplice': available: cyclone"), std::string::npos) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;

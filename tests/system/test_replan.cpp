@@ -8,19 +8,13 @@
 // byte for byte.
 #include <gtest/gtest.h>
 
-#include "process.hpp"
+#include <algorithm>
 
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
-using kairos::test::timeout_scale;
+#include "kairos_run.hpp"
+
+using namespace kairos::test;
 
 namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kScenarios = KAIROS_SCENARIO_DIR;
-constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;  // 6 ids, reserved by tests/system/CMakeLists.txt
-
 struct Runs {
   nlohmann::json inprocess, lockstep;
   std::string in_dir, ls_dir;
@@ -103,25 +97,28 @@ void expect_loss_respaced(const Runs& r) {
 }
 }  // namespace
 
-#ifdef KAIROS_TEST_CYCLONE
-TEST(LockstepReplan, CycloneDriftingBalloonTwoVehiclesWithin5mmAndEqualToInProcess) {
-  expect_drift_caught(fly("drift2", "catch-drift.yaml", "cyclone", kDomainBase + 0), 2);
+// Each case on each vendor built: the vendor's three domains are kDomainBase +
+// 3 * (its index in vendors()) + 0..2, within the 6 ids tests/system/CMakeLists.txt
+// reserves for this binary.
+class LockstepReplan : public ::testing::TestWithParam<std::string> {
+ protected:
+  const std::string& vendor() const { return GetParam(); }
+  int domain(int k) const {
+    const auto all = vendors();
+    return kDomainBase + 3 * static_cast<int>(std::find(all.begin(), all.end(), vendor()) - all.begin()) + k;
+  }
+};
+
+TEST_P(LockstepReplan, DriftingBalloonTwoVehiclesWithin5mmAndEqualToInProcess) {
+  expect_drift_caught(fly("drift2", "catch-drift.yaml", vendor(), domain(0)), 2);
 }
-TEST(LockstepReplan, CycloneDriftingBalloonEightVehiclesWithin5mmAndEqualToInProcess) {
-  expect_drift_caught(fly("drift8", "catch-drift.yaml", "cyclone", kDomainBase + 1, {"--agents", "8"}), 8);
+TEST_P(LockstepReplan, DriftingBalloonEightVehiclesWithin5mmAndEqualToInProcess) {
+  expect_drift_caught(fly("drift8", "catch-drift.yaml", vendor(), domain(1), {"--agents", "8"}), 8);
 }
-TEST(LockstepReplan, CycloneLossOfVehicle3ReSpacesTheSurvivorsAndEqualsInProcess) {
-  expect_loss_respaced(fly("loss", "catch-loss.yaml", "cyclone", kDomainBase + 2));
+TEST_P(LockstepReplan, LossOfVehicle3ReSpacesTheSurvivorsAndEqualsInProcess) {
+  expect_loss_respaced(fly("loss", "catch-loss.yaml", vendor(), domain(2)));
 }
-#endif
-#ifdef KAIROS_TEST_FASTDDS
-TEST(LockstepReplan, FastddsDriftingBalloonTwoVehiclesWithin5mmAndEqualToInProcess) {
-  expect_drift_caught(fly("drift2", "catch-drift.yaml", "fastdds", kDomainBase + 3), 2);
-}
-TEST(LockstepReplan, FastddsDriftingBalloonEightVehiclesWithin5mmAndEqualToInProcess) {
-  expect_drift_caught(fly("drift8", "catch-drift.yaml", "fastdds", kDomainBase + 5, {"--agents", "8"}), 8);
-}
-TEST(LockstepReplan, FastddsLossOfVehicle3ReSpacesTheSurvivorsAndEqualsInProcess) {
-  expect_loss_respaced(fly("loss", "catch-loss.yaml", "fastdds", kDomainBase + 4));
-}
-#endif
+
+// Test names: LockstepReplan.<case>/<vendor> (no instantiation prefix).
+INSTANTIATE_TEST_SUITE_P(, LockstepReplan, ::testing::ValuesIn(vendors()),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });

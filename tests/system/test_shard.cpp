@@ -9,21 +9,13 @@
 #include <sstream>
 #include <thread>
 
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
+using namespace kairos::test;
 
 namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kSimBin = KAIROS_SIM_BIN;
-const std::string kScenario = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
-constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;  // 5 ids, reserved by tests/system/CMakeLists.txt
-
 struct Run {
-  kairos::test::ProcessResult proc;
+  ProcessResult proc;
   nlohmann::json metrics;
   std::string dir, csv;
 };
@@ -31,7 +23,7 @@ struct Run {
 Run lockstep(const std::string& name, const std::string& vendor, int sims, int domain) {
   Run r;
   r.dir = fresh_dir(name);
-  r.proc = run_process({kBin, "run", kScenario, "--agents", "4", "--sims", std::to_string(sims), "--dds", vendor, "--domain",
+  r.proc = run_process({kBin, "run", kCatch, "--agents", "4", "--sims", std::to_string(sims), "--dds", vendor, "--domain",
                         std::to_string(domain), "--no-plot", "--out", r.dir},
                        std::chrono::seconds(300));
   r.metrics = read_json(r.dir + "/metrics.json");
@@ -107,17 +99,17 @@ TEST(Shard, TwoFastDdsSimsInLockstepGiveTheOneSimRunByteForByte) { two_sims_equa
 TEST(Shard, TheMultiHostProcedureMergesIntoTheInProcessRun) {
   const std::string a = fresh_dir("shard-host-a"), b = fresh_dir("shard-host-b"), in = fresh_dir("shard-inprocess"),
                     run = fresh_dir("shard-merged");
-  const auto ref = run_process({kBin, "run", kScenario, "--agents", "4", "--inprocess", "--no-plot", "--out", in},
+  const auto ref = run_process({kBin, "run", kCatch, "--agents", "4", "--inprocess", "--no-plot", "--out", in},
                                std::chrono::seconds(120));
   ASSERT_EQ(ref.exit_code, 0) << ref.output;
   const std::string domain = std::to_string(kDomainBase + 4);
-  kairos::test::ProcessResult host_a;
+  ProcessResult host_a;
   std::thread t([&] {
-    host_a = run_process({kBin, "run", kScenario, "--agents", "4", "--sims", "2", "--only", "sim=0,planner,agents=0-1",
+    host_a = run_process({kBin, "run", kCatch, "--agents", "4", "--sims", "2", "--only", "sim=0,planner,agents=0-1",
                           "--domain", domain, "--no-plot", "--out", a},
                          std::chrono::seconds(300));
   });
-  const auto host_b = run_process({kBin, "run", kScenario, "--agents", "4", "--sims", "2", "--only", "sim=1,agents=2-3",
+  const auto host_b = run_process({kBin, "run", kCatch, "--agents", "4", "--sims", "2", "--only", "sim=1,agents=2-3",
                                    "--domain", domain, "--no-plot", "--out", b},
                                   std::chrono::seconds(300));
   t.join();
@@ -143,13 +135,13 @@ TEST(Shard, TheMultiHostProcedureMergesIntoTheInProcessRun) {
 TEST(Shard, ABadShardSpecIsOneLineAndExit3) {
   const std::string out = fresh_dir("shard-bad");
   auto sim = [&](const std::string& spec) {
-    return std::vector<std::string>{kSimBin, "--scenario", kScenario, "--agents", "4", "--out", out, "--shard", spec};
+    return std::vector<std::string>{kSimBin, "--scenario", kCatch, "--agents", "4", "--out", out, "--shard", spec};
   };
   expect_usage_error(sim("2/2"), "--shard 2/2: shard index 2 out of range");
   expect_usage_error(sim("0/0"), "--shard 0/0: the number of sims M must be at least 1");
   expect_usage_error(sim("x"), "--shard 'x' is not S/M");
   expect_usage_error(sim("0/5"), "5 sims for 4 vehicle(s)");
-  expect_usage_error({kBin, "run", kScenario, "--agents", "4", "--sims", "5", "--out", out}, "--sims 5 is more sims than");
-  expect_usage_error({kBin, "run", kScenario, "--agents", "4", "--sims", "2", "--only", "sim=2", "--domain", "1", "--out", out},
+  expect_usage_error({kBin, "run", kCatch, "--agents", "4", "--sims", "5", "--out", out}, "--sims 5 is more sims than");
+  expect_usage_error({kBin, "run", kCatch, "--agents", "4", "--sims", "2", "--only", "sim=2", "--domain", "1", "--out", out},
                      "--only: sim=2 out of range");
 }

@@ -28,22 +28,15 @@
 #include <sstream>
 #include <thread>
 
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
+using namespace kairos::test;
 
 namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kScenario = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
-constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;
-
 const std::string& reference_csv() {
   static const std::string csv = [] {
     const std::string dir = fresh_dir("shm-reference");
-    run_process({kBin, "run", kScenario, "--inprocess", "--no-plot", "--out", dir}, std::chrono::seconds(120));
+    run_process({kBin, "run", kCatch, "--inprocess", "--no-plot", "--out", dir}, std::chrono::seconds(120));
     return read_file(dir + "/trajectory.csv");
   }();
   return csv;
@@ -72,7 +65,7 @@ long udp_in_datagrams(const std::string& snmp) {
 }
 
 struct NetnsRun {
-  kairos::test::ProcessResult proc;
+  ProcessResult proc;
   int kairos_exit = -1;
   long udp_in = -1;
   nlohmann::json metrics;
@@ -83,7 +76,7 @@ struct NetnsRun {
 NetnsRun run_in_netns(const std::string& name, const std::vector<std::string>& extra) {
   NetnsRun r;
   r.dir = fresh_dir(name);
-  std::string cmd = "ip link set lo up && '" + kBin + "' run '" + kScenario + "' --no-plot --out '" + r.dir + "'";
+  std::string cmd = "ip link set lo up && '" + kBin + "' run '" + kCatch + "' --no-plot --out '" + r.dir + "'";
   for (const std::string& a : extra) cmd += " '" + a + "'";
   cmd += "; echo $? > '" + r.dir + "/rc'; cat /proc/net/snmp > '" + r.dir + "/snmp'";
   r.proc = run_process({"/usr/bin/unshare", "--net", "/bin/sh", "-c", cmd}, std::chrono::seconds(300));
@@ -165,7 +158,7 @@ TEST(ShmTransport, AfterKill9OfEveryProcessNothingOfKairosOrIceoryxIsLeft) {
     const int fd = ::open((dir + "/kairos.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 1);
     dup2(fd, 2);
-    execl(kBin.c_str(), kBin.c_str(), "run", kScenario.c_str(), "--no-plot", "--out", dir.c_str(), "--transport", "shm",
+    execl(kBin.c_str(), kBin.c_str(), "run", kCatch.c_str(), "--no-plot", "--out", dir.c_str(), "--transport", "shm",
           "--dds-sim", "fastdds", "--dds-planner", "fastdds", "--dds-agents", "cyclone", "--domain",
           std::to_string(domain).c_str(), static_cast<char*>(nullptr));
     _exit(127);
