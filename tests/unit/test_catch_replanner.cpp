@@ -23,6 +23,17 @@ ReplannerConfig config() {
 std::vector<Eigen::Vector3d> four_starts() {
   return {{-1, 1, 1}, {1, -1, 1}, {3, 1, 1}, {1, 3, 1}};
 }
+// Vehicles 0-2 near their slots of the four-slot ring (0.06-0.16 m away) and
+// vehicle 3 about 3 m east of its slot.
+std::vector<Eigen::Vector3d> team_at_its_slots_and_vehicle3_far() {
+  return {{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+}
+// Four vehicles, vehicle 3 joining later and just added: the next revision is its join.
+CatchReplanner vehicle3_just_added() {
+  CatchReplanner p(config(), 4, {3});
+  p.add(3);
+  return p;
+}
 }  // namespace
 
 TEST(CatchReplanner, TimedRevisionsAreDueEveryPeriodUntilTheFreeze) {
@@ -149,11 +160,10 @@ TEST(CatchReplanner, AJoinerIsLateExactlyWhenItsEnvelopeCannotMakeTbAndItsMeetin
   // Team of three near their slots, the joiner 3 m out: it needs
   // min_tbg_window_s(~3 m, 4) ~ 2.1 s, so joins after ~2.9 s are late; the
   // team's 0.16-0.06 m to its re-spaced slots takes < 0.5 s (joins to 4.4 s).
-  const std::vector<Eigen::Vector3d> at{{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+  const std::vector<Eigen::Vector3d> at = team_at_its_slots_and_vehicle3_far();
   bool was_late = false;
   for (std::uint64_t k = 100; k <= 4400; k += 100) {
-    CatchReplanner p(config(), 4, {3});
-    p.add(3);
+    CatchReplanner p = vehicle3_just_added();
     const Revision r = p.replan(k, at);
     const double t = static_cast<double>(k) * 1e-3;
     const VehiclePlan& joiner = r.plans[3];
@@ -186,9 +196,8 @@ TEST(CatchReplanner, AJoinerIsLateExactlyWhenItsEnvelopeCannotMakeTbAndItsMeetin
 TEST(CatchReplanner, TheJoinersReferenceStaysWithinTheAccelerationBoundItWasPlannedFor) {
   // The transition a pilot flies from rest onto the late meeting (Pilot::replan:
   // transition_onto over [t_join, t_meet]) peaks at accel_max_mps2, not above.
-  CatchReplanner p(config(), 4, {3});
-  p.add(3);
-  const std::vector<Eigen::Vector3d> at{{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+  CatchReplanner p = vehicle3_just_added();
+  const std::vector<Eigen::Vector3d> at = team_at_its_slots_and_vehicle3_far();
   const Revision r = p.replan(4000, at);
   ASSERT_EQ(r.late_ids.size(), 1u);
   const Phase& ph = r.plans[3].phases.front();
@@ -204,9 +213,8 @@ TEST(CatchReplanner, TheJoinersReferenceStaysWithinTheAccelerationBoundItWasPlan
 }
 
 TEST(CatchReplanner, ALateJoinerStaysLateThroughALaterTimedRevision) {
-  CatchReplanner p(config(), 4, {3});
-  p.add(3);
-  const std::vector<Eigen::Vector3d> at{{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+  CatchReplanner p = vehicle3_just_added();
+  const std::vector<Eigen::Vector3d> at = team_at_its_slots_and_vehicle3_far();
   const Revision join = p.replan(4000, at);
   ASSERT_EQ(join.late_ids.size(), 1u);
   ASSERT_TRUE(p.due(4400));  // timed, before the freeze
@@ -222,9 +230,8 @@ TEST(CatchReplanner, ALateJoinerStaysLateThroughALaterTimedRevision) {
 TEST(CatchReplanner, ALateJoinersCircleSlotKeepsItsPlaceAmongTheOthers) {
   // Circle slots turn together from t_b, so the late joiner's is 90 degrees
   // from its neighbours' at any time after everyone's second window.
-  CatchReplanner p(config(), 4, {3});
-  p.add(3);
-  const std::vector<Eigen::Vector3d> at{{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+  CatchReplanner p = vehicle3_just_added();
+  const std::vector<Eigen::Vector3d> at = team_at_its_slots_and_vehicle3_far();
   const Revision r = p.replan(4000, at);
   ASSERT_EQ(r.late_ids.size(), 1u);
   const double t = 12.0;
@@ -239,9 +246,8 @@ TEST(CatchReplanner, ALateJoinersCircleSlotKeepsItsPlaceAmongTheOthers) {
 
 TEST(CatchReplanner, AJoinTheTeamCannotReSpaceForByTbIsDeferredAndTheTeamKeepsItsMeeting) {
   // 0.2 s before t_b the team's 0.16-0.06 m to the four-slot ring take up to 0.48 s.
-  CatchReplanner p(config(), 4, {3});
-  p.add(3);
-  const std::vector<Eigen::Vector3d> at{{0.74, 1, 1}, {1.13, 1.22, 1}, {1.13, 0.78, 1}, {4.3, 1, 1}};
+  CatchReplanner p = vehicle3_just_added();
+  const std::vector<Eigen::Vector3d> at = team_at_its_slots_and_vehicle3_far();
   const Revision r = p.replan(4800, at);
   ASSERT_EQ(r.deferred_ids, std::vector<std::uint32_t>{3});
   EXPECT_FALSE(p.present(3));  // out of the team again
