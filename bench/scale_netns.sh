@@ -12,19 +12,12 @@
 # sims and of the agents (whole process lives, start-up included).
 # Root (network namespaces). Exit 0, 1 (a run failed), 77 (skipped: no root / netns).
 set -u -o pipefail
-KN_BIN="" KN_SRC=""
-while [ $# -gt 0 ]; do
-  case $1 in
-    --bin) KN_BIN=$2; shift 2 ;;
-    --src) KN_SRC=$2; shift 2 ;;
-    *) break ;;
-  esac
-done
-[ -n "$KN_BIN" ] && [ -n "$KN_SRC" ] || { echo "usage: scale_netns.sh --bin DIR --src DIR [N] [VENDOR]" >&2; exit 3; }
+# shellcheck source=../tests/distributed/lib.sh
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/../tests/distributed/lib.sh"
+kn_args "scale_netns.sh --bin DIR --src DIR [N] [VENDOR]" 3 "$@"
+set -- "${KN_ARGS[@]}"
 N=${1:-8} VENDOR=${2:-cyclone}
-source "$KN_SRC/tests/distributed/lib.sh"
-KN_WORK=${KN_WORK:-${TMPDIR:-/tmp}/kairos-scale-netns}
-rm -rf "$KN_WORK"; mkdir -p "$KN_WORK"; KN_LOGDIR="$KN_WORK/logs"; mkdir -p "$KN_LOGDIR"
+kn_workdir "${KN_WORK:-${TMPDIR:-/tmp}/kairos-scale-netns}"
 SCEN="$KN_SRC/scenarios/catch.yaml"
 HZ=$(getconf CLK_TCK)
 

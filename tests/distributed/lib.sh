@@ -1,4 +1,4 @@
-# kairos network-namespace harness (sourced by run.sh).
+# kairos network-namespace harness (sourced by run.sh and bench/scale_netns.sh).
 #
 # Topology (nothing in the root namespace but the processes' parents):
 #
@@ -26,6 +26,34 @@ KN_CLEANED=0
 kn_log() { printf '[%s] %s\n' "$(date +%T.%3N)" "$*" >&2; }
 kn_die() { kn_log "FAIL: $*"; exit 1; }
 kn_skip() { echo "SKIP: $*"; exit 77; }
+
+# kn_args USAGE CODE ARGS...: a script's leading --bin DIR and --src DIR into
+# KN_BIN and KN_SRC, the arguments after them into KN_ARGS; without both,
+# prints "usage: USAGE" and exits CODE.
+kn_args() {
+  local usage=$1 code=$2
+  shift 2
+  KN_BIN="" KN_SRC=""
+  while [ $# -gt 1 ]; do
+    case $1 in
+      --bin) KN_BIN=$2; shift 2 ;;
+      --src) KN_SRC=$2; shift 2 ;;
+      *) break ;;
+    esac
+  done
+  [ -n "$KN_BIN" ] && [ -n "$KN_SRC" ] || { echo "usage: $usage" >&2; exit "$code"; }
+  KN_ARGS=("$@")
+}
+
+# kn_workdir DIR: DIR, emptied, as KN_WORK, with the children's logs in
+# KN_LOGDIR = DIR/logs.
+kn_workdir() {
+  KN_WORK=$1
+  rm -rf "$KN_WORK"
+  mkdir -p "$KN_WORK"
+  KN_LOGDIR="$KN_WORK/logs"
+  mkdir -p "$KN_LOGDIR"
+}
 
 # Skips (exit 77, one line) without root, ip netns, veth, bridge or a tool.
 kn_require() {

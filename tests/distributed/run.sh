@@ -26,26 +26,17 @@
 # Exit: 0 pass, 1 fail, 77 skip (no root / no netns / binary missing).
 set -u -o pipefail
 
-KN_BIN="" KN_SRC=""
-while [ $# -gt 0 ]; do
-  case $1 in
-    --bin) KN_BIN=$2; shift 2 ;;
-    --src) KN_SRC=$2; shift 2 ;;
-    *) break ;;
-  esac
-done
-[ -n "$KN_BIN" ] && [ -n "$KN_SRC" ] && [ $# -ge 1 ] || { echo "usage: run.sh --bin DIR --src DIR CASE [ARGS]" >&2; exit 2; }
-CASE=$1
-shift
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 # shellcheck source=lib.sh
 source "$HERE/lib.sh"
+usage="run.sh --bin DIR --src DIR CASE [ARGS]"
+kn_args "$usage" 2 "$@"
+set -- "${KN_ARGS[@]}"
+[ $# -ge 1 ] || { echo "usage: $usage" >&2; exit 2; }
+CASE=$1
+shift
 
-KN_WORK=${KN_WORK:-${TMPDIR:-/tmp}/kairos-dist}/$CASE${1:+-$1}${2:+-$2}${3:+-$3}
-rm -rf "$KN_WORK"
-mkdir -p "$KN_WORK"
-KN_LOGDIR="$KN_WORK/logs"
-mkdir -p "$KN_LOGDIR"
+kn_workdir "${KN_WORK:-${TMPDIR:-/tmp}/kairos-dist}/$CASE${1:+-$1}${2:+-$2}${3:+-$3}"
 
 need_bin() {
   local b
@@ -298,15 +289,20 @@ check_identical() {
   fi
 }
 
+# The 2-agent catch cases' setup for VENDORS spec $1 and scenario $2: the binaries,
+# the roles' vendors, the in-process reference run and the 4 hosts.
+catch_setup() {
+  need_bin kairos kairos-sim kairos-planner kairos-agent
+  vendors "$1" 2
+  inprocess_run "$2" "$KN_WORK/inprocess"
+  four_hosts
+}
+
 # ---------------------------------------------------------------------------
 case_catch() {
   local spec=$1 domain=${2:-21}
-  need_bin kairos kairos-sim kairos-planner kairos-agent
-  vendors "$spec" 2
-  local scenario="$KN_SRC/scenarios/catch.yaml"
-  inprocess_run "$scenario" "$KN_WORK/inprocess"
-  four_hosts
-  local fail=0
+  local scenario="$KN_SRC/scenarios/catch.yaml" fail=0
+  catch_setup "$spec" "$scenario"
   dist_run run "$scenario" "$domain" sim:sim planner:planner a0:agents=0 a1:agents=1 || fail=1
   echo "catch over 4 namespaces, $spec (sim $V_SIM, planner $V_PLANNER, agents ${V_AGENT[*]}): wall $RUN_WALL s"
   check_arrival "$RUN_DIR" 0.005 2 || fail=1
@@ -320,12 +316,8 @@ case_catch() {
 # multicast; the trajectory is the in-process run's, byte for byte.
 case_catch_peers() {
   local spec=$1 domain=${2:-22}
-  need_bin kairos kairos-sim kairos-planner kairos-agent
-  vendors "$spec" 2
-  local scenario="$KN_SRC/scenarios/catch.yaml"
-  inprocess_run "$scenario" "$KN_WORK/inprocess"
-  four_hosts
-  local fail=0
+  local scenario="$KN_SRC/scenarios/catch.yaml" fail=0
+  catch_setup "$spec" "$scenario"
   dist_run run "$scenario" "$domain" sim:sim planner:planner a0:agents=0 a1:agents=1 \
     -- --discovery peers --peers 10.231.7.1,10.231.7.2,10.231.7.3,10.231.7.4 || fail=1
   echo "catch over 4 namespaces, peers discovery, $spec (sim $V_SIM, planner $V_PLANNER, agents ${V_AGENT[*]}): wall $RUN_WALL s"
@@ -364,12 +356,8 @@ case_lockstep_impaired() {
 # Same scenario without the relay: the wall-time reference.
 case_lockstep_plain() {
   local spec=$1 domain=${2:-41}
-  need_bin kairos kairos-sim kairos-planner kairos-agent
-  vendors "$spec" 2
-  local scenario="$HERE/catch-short.yaml"
-  inprocess_run "$scenario" "$KN_WORK/inprocess"
-  four_hosts
-  local fail=0
+  local scenario="$HERE/catch-short.yaml" fail=0
+  catch_setup "$spec" "$scenario"
   dist_run plain "$scenario" "$domain" sim:sim planner:planner a0:agents=0 a1:agents=1 || fail=1
   echo "catch-short, no impairment, $spec: wall $RUN_WALL s"
   check_arrival "$RUN_DIR" 0.005 2 || fail=1
