@@ -1,11 +1,15 @@
 // What kairos_process_test() (tests/CMakeLists.txt) compiles into a test
 // binary, named once for every test that includes this header: the paths of
 // the kairos executables it runs, the scenario directory, the first of its
-// reserved DDS domain ids and the DDS vendors built; and the result of one
-// `kairos run`. A test file says `using namespace kairos::test;` to use these
-// and the helpers of process.hpp.
+// reserved DDS domain ids and the DDS vendors built; the result of one
+// `kairos run`; and the in-process catch.yaml trajectory that DDS runs are
+// held to. A test file says `using namespace kairos::test;` to use these and
+// the helpers of process.hpp.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -50,5 +54,21 @@ struct RunResult {
   nlohmann::json metrics;
   std::string dir;
 };
+
+#ifdef KAIROS_BIN
+/// trajectory.csv of `kairos run catch.yaml --inprocess` (the reference a DDS
+/// run of catch.yaml must equal byte for byte), flown once per test process;
+/// a failed run is a test failure.
+inline const std::string& inprocess_catch_csv() {
+  static const std::string csv = [] {
+    const std::string dir = fresh_dir("inprocess-reference");
+    const ProcessResult p =
+        run_process({kBin, "run", kCatch, "--inprocess", "--no-plot", "--out", dir}, std::chrono::seconds(120));
+    EXPECT_EQ(p.exit_code, 0) << p.output;
+    return read_file(dir + "/trajectory.csv");
+  }();
+  return csv;
+}
+#endif
 
 }  // namespace kairos::test

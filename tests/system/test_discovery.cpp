@@ -29,17 +29,6 @@ int count_lines(const std::string& s) {
   return n;
 }
 
-// The in-process reference, once.
-const std::string& reference_csv() {
-  static const std::string csv = [] {
-    const std::string dir = fresh_dir("disc-inprocess");
-    const ProcessResult p = run_process({kBin, "run", kCatch, "--inprocess", "--no-plot", "--out", dir}, std::chrono::seconds(120));
-    EXPECT_EQ(p.exit_code, 0) << p.output;
-    return read_file(dir + "/trajectory.csv");
-  }();
-  return csv;
-}
-
 // Writer (index 3) and reader (index 4) over peers, and a Cyclone multicast
 // reader on the same domain that must time out (exit 4) without a match.
 void probe_pair(const std::string& vendor, const std::string& dom) {
@@ -80,9 +69,9 @@ void lockstep_identical(const std::string& name, std::vector<std::string> dds_ar
   ASSERT_TRUE(m.is_object()) << p.output;
   EXPECT_EQ(m["success"], true) << m.dump(2);
   const std::string csv = read_file(dir + "/trajectory.csv");
-  ASSERT_FALSE(reference_csv().empty());
+  ASSERT_FALSE(inprocess_catch_csv().empty());
   ASSERT_GT(csv.size(), 1000000u);
-  EXPECT_TRUE(csv == reference_csv()) << "trajectory.csv over peers discovery differs from the in-process run's";
+  EXPECT_TRUE(csv == inprocess_catch_csv()) << "trajectory.csv over peers discovery differs from the in-process run's";
 }
 
 }  // namespace

@@ -29,16 +29,6 @@ RunResult kairos_run(const std::string& name, std::vector<std::string> extra, in
   return r;
 }
 
-// The in-process reference, computed once.
-const std::string& reference_csv() {
-  static const std::string csv = [] {
-    const std::string dir = fresh_dir("reference");
-    run_process({kBin, "run", kCatch, "--inprocess", "--no-plot", "--out", dir}, std::chrono::seconds(120));
-    return read_file(dir + "/trajectory.csv");
-  }();
-  return csv;
-}
-
 // kairos processes whose command line names this domain (none may outlive a run).
 int processes_on_domain(int domain) {
   int n = 0;
@@ -79,7 +69,7 @@ void lockstep_matches_inprocess(const std::string& name, std::vector<std::string
   for (const auto& v : r.metrics["vehicles"]) EXPECT_EQ(v["missing_commands"].get<int>(), 0);
   const std::string csv = read_file(r.dir + "/trajectory.csv");
   ASSERT_GT(csv.size(), 1000000u);
-  EXPECT_TRUE(csv == reference_csv()) << "lockstep trajectory differs from the in-process run";
+  EXPECT_TRUE(csv == inprocess_catch_csv()) << "lockstep trajectory differs from the in-process run";
   EXPECT_EQ(processes_on_domain(domain), 0);
 }
 }  // namespace

@@ -33,15 +33,6 @@
 using namespace kairos::test;
 
 namespace {
-const std::string& reference_csv() {
-  static const std::string csv = [] {
-    const std::string dir = fresh_dir("shm-reference");
-    run_process({kBin, "run", kCatch, "--inprocess", "--no-plot", "--out", dir}, std::chrono::seconds(120));
-    return read_file(dir + "/trajectory.csv");
-  }();
-  return csv;
-}
-
 // "Udp: InDatagrams NoPorts ..." -> InDatagrams: the datagrams some socket of
 // the namespace received (NoPorts, Fast DDS's announcements to the unused
 // ports of its peer range, are not counted).
@@ -93,7 +84,7 @@ void shm_lockstep_equals_inprocess(const std::string& vendor, int domain) {
   ASSERT_TRUE(r.metrics.is_object());
   const std::string csv = read_file(r.dir + "/trajectory.csv");
   ASSERT_GT(csv.size(), 1000000u);
-  EXPECT_TRUE(csv == reference_csv()) << "shm lockstep trajectory differs from the in-process run";
+  EXPECT_TRUE(csv == inprocess_catch_csv()) << "shm lockstep trajectory differs from the in-process run";
   const long steps = std::lround(r.metrics["sim_s"].get<double>() / 0.001);
   const long agents = static_cast<long>(r.metrics["vehicles"].size());
   const long hot_path = 2 * agents * steps;  // states + commands, each >= 1 datagram over UDP
