@@ -16,48 +16,17 @@
 #include <thread>
 #include <vector>
 
-#include "process.hpp"
+#include "kairos_run.hpp"
 
-using kairos::test::ProcessResult;
-using kairos::test::fresh_dir;
-using kairos::test::read_file;
-using kairos::test::read_json;
-using kairos::test::run_process;
+using namespace kairos::test;
 
 namespace {
-const std::string kBin = KAIROS_BIN;
-const std::string kProbe = KAIROS_PROBE_BIN;
-const std::string kCatch = std::string(KAIROS_SCENARIO_DIR) + "/catch.yaml";
-constexpr int kDomainBase = KAIROS_TEST_DOMAIN_BASE;  // 7 ids, reserved by tests/system/CMakeLists.txt
-
-std::vector<std::string> vendors() {
-  std::vector<std::string> v;
-#ifdef KAIROS_TEST_CYCLONE
-  v.push_back("cyclone");
-#endif
-#ifdef KAIROS_TEST_FASTDDS
-  v.push_back("fastdds");
-#endif
-  return v;
-}
-
 std::string domain(int offset) { return std::to_string(kDomainBase + offset); }
 
 int count_lines(const std::string& s) {
   int n = 0;
   for (char c : s) n += c == '\n';
   return n;
-}
-
-// The in-process reference, once.
-const std::string& reference_csv() {
-  static const std::string csv = [] {
-    const std::string dir = fresh_dir("disc-inprocess");
-    const ProcessResult p = run_process({kBin, "run", kCatch, "--inprocess", "--no-plot", "--out", dir}, std::chrono::seconds(120));
-    EXPECT_EQ(p.exit_code, 0) << p.output;
-    return read_file(dir + "/trajectory.csv");
-  }();
-  return csv;
 }
 
 // Writer (index 3) and reader (index 4) over peers, and a Cyclone multicast
@@ -100,9 +69,9 @@ void lockstep_identical(const std::string& name, std::vector<std::string> dds_ar
   ASSERT_TRUE(m.is_object()) << p.output;
   EXPECT_EQ(m["success"], true) << m.dump(2);
   const std::string csv = read_file(dir + "/trajectory.csv");
-  ASSERT_FALSE(reference_csv().empty());
+  ASSERT_FALSE(inprocess_catch_csv().empty());
   ASSERT_GT(csv.size(), 1000000u);
-  EXPECT_TRUE(csv == reference_csv()) << "trajectory.csv over peers discovery differs from the in-process run's";
+  EXPECT_TRUE(csv == inprocess_catch_csv()) << "trajectory.csv over peers discovery differs from the in-process run's";
 }
 
 }  // namespace
