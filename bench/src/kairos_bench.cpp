@@ -12,14 +12,18 @@
 //     --security: the kairos side at each DDS Security level (interleaved in
 //     every round; by_security in latency.json); the raw side stays plain.
 //
-//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--security L,...] [--record [--record-pairs P]] [--out DIR]
+//   kairos-bench scale [--dds V] [--agents 1,2,4,...] [--mode lockstep|realtime] [--transport udp,shm]
+//                      [--security L,...] [--discovery M,...] [--record [--record-pairs P]] [--raw] [--out DIR]
 //     For each N: `kairos run scenarios/catch.yaml --agents N --dds V --mode M
-//     --no-plot --out DIR/N`, sampling VmRSS of the kairos-agent processes.
-//     Writes DIR/scale.json and DIR/scale.png. --security: each N at every
-//     level (`kairos run --secure`), points carry "security" and
-//     rtf_ratio_over_off. --record: each plain point again with --record
+//     --no-plot --out DIR/N`, sampling VmRSS of the kairos-agent processes,
+//     at every transport x security level x discovery mode; scale_points()
+//     lists the runs of a command line. Writes DIR/scale.json and
+//     DIR/scale.png. --security: each level with `kairos run --secure`, points
+//     carry "security" and rtf_ratio_over_off. --record: the plain point of
+//     the first transport and discovery mode again with --record
 //     (DIR/N-record): RTF ratio, MB per vehicle-second; --record-pairs P:
 //     P (record, plain) pairs alternating, the median of their ratios.
+//     --raw: the bare prototype after each transport's first point.
 //
 //   kairos-bench network [--dds cyclone,fastdds] [--delays-ms 0,1,2,5,10,20,50] [--loss-pct 0,1,5] [--out DIR]
 //                        [--jitter-ms J] [--controller smc_tbg|lee] [--playout auto|none|N]
@@ -626,7 +630,7 @@ json flight_costs(const std::vector<FlightSample>& series, int n, double wall_s,
 // transport shm: Cyclone with its SharedMemory element on (the iceoryx
 // service of that domain, as kairos), Fast DDS with its builtin SHM + UDPv4.
 json raw_baseline(const std::string& dds, const std::string& bin, int n, long steps, long period_us, double timeout_s,
-                  const std::string& dir, const std::string& transport = "udp") {
+                  const std::string& dir, const std::string& transport) {
   kb::make_dirs(dir);
   const std::string exe = bin + "/kairos-bench-raw-" + dds;
   if (!executable(exe)) return json{{"error", exe + " not built"}};
@@ -691,19 +695,69 @@ struct ScaleOptions {
   std::string transport = "udp";  ///< --transport list: each N (and its raw baseline) at every one
 };
 
-// One `kairos run` of N agents; secure with the identities of secure_dir unless it is "".
-json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std::string& dir, bool& timed_out,
-                 const std::string& secure_dir, bool record = false, const std::string& discovery = "",
-                 const std::string& transport = "udp") {
+// One run of `kairos-bench scale`. Each Kairos point is one row of
+// scale.json; the PlainAgain, Record and Bare runs listed after it add to
+// that row.
+enum class Run {
+  Kairos,      // `kairos run` at the point's transport, security and discovery
+  PlainAgain,  // `kairos run` plain again: the reference of the Record after it (the second --record-pairs on)
+  Record,      // `kairos run --record`, one of --record-pairs (plain: kairos run refuses --record with --secure)
+  Bare,        // the bare prototype (kairos-bench-raw-<vendor>, always plain) at the same N, mode and transport
+};
+struct ScalePoint {
+  Run run = Run::Kairos;
+  int n = 1;
+  std::string dds, mode;          // cyclone | fastdds; lockstep | realtime
+  std::string transport = "udp";  // udp | shm
+  std::string security = "off";   // off | sign | encrypt
+  std::string discovery;          // kairos run --discovery mode; "" = its default
+  std::string dir;                // the run's output directory
+};
+
+// Every run of one command line, in the order they run: per N, transport,
+// security level and discovery mode a Kairos point; after the plain point of
+// the first transport and first discovery mode the --record pairs (record,
+// then plain and record again: each ratio against the plain run just before
+// it, as a shared host drifts); after each transport's first point (first
+// security level, first discovery mode) the --raw bare prototype.
+std::vector<ScalePoint> scale_points(const ScaleOptions& o, const std::vector<int>& ns, const std::vector<std::string>& transports,
+                                     const std::vector<std::string>& levels, const std::vector<std::string>& discs) {
+  std::vector<ScalePoint> pts;
+  for (int n : ns)
+    for (const std::string& tr : transports)
+      for (const std::string& level : levels)
+        for (std::size_t di = 0; di < discs.size(); ++di) {
+          const std::string at = o.out + "/" + std::to_string(n), tr_suffix = tr == "udp" ? "" : "-" + tr;
+          const ScalePoint k{Run::Kairos, n, o.dds, o.mode, tr, level, discs[di],
+                             at + tr_suffix + (level == "off" ? "" : "-" + level) +
+                                 (discs[di].empty() ? "" : "-" + discs[di] + std::to_string(di))};
+          auto plain = [&](Run run, const std::string& dir) { return ScalePoint{run, n, o.dds, o.mode, tr, "off", k.discovery, dir}; };
+          pts.push_back(k);
+          if (o.record && level == "off" && di == 0 && tr == transports.front())
+            for (int j = 0; j < o.record_pairs; ++j) {
+              if (j > 0) pts.push_back(plain(Run::PlainAgain, at + "-plain" + std::to_string(j)));
+              pts.push_back(plain(Run::Record, at + "-record" + (j > 0 ? std::to_string(j) : "")));
+            }
+          if (o.raw && level == levels.front() && di == 0) pts.push_back(plain(Run::Bare, at + "/raw" + tr_suffix));
+        }
+  return pts;
+}
+
+// One `kairos run` of point pt (Kairos, PlainAgain or Record); secure with the
+// identities of secure_dir unless it is "".
+json scale_point(const ScaleOptions& o, const std::string& bin, const ScalePoint& pt, const std::string& secure_dir,
+                 bool& timed_out) {
+  const int n = pt.n;
+  const std::string& dir = pt.dir;
   timed_out = false;
   kb::make_dirs(dir);
-  std::vector<std::string> argv{bin + "/kairos", "run", o.scenario, "--agents", std::to_string(n), "--dds", o.dds,
-                                "--mode", o.mode, "--domain", std::to_string(fresh_domain(!secure_dir.empty())),
-                                "--no-plot", "--out", dir, "--transport", transport};
-  if (o.mode == "realtime") argv.insert(argv.end(), {"--rate", std::to_string(o.rate)});
+  std::vector<std::string> argv{bin + "/kairos", "run", o.scenario, "--agents", std::to_string(n), "--dds", pt.dds,
+                                "--mode", pt.mode, "--domain", std::to_string(fresh_domain(!secure_dir.empty())),
+                                "--no-plot", "--out", dir, "--transport", pt.transport};
+  if (pt.mode == "realtime") argv.insert(argv.end(), {"--rate", std::to_string(o.rate)});
   if (!secure_dir.empty()) argv.insert(argv.end(), {"--secure", secure_dir});
-  if (record) argv.push_back("--record");
-  if (!discovery.empty()) argv.insert(argv.end(), {"--discovery", discovery});
+  if (pt.run == Run::Record) argv.push_back("--record");
+  if (!pt.discovery.empty()) argv.insert(argv.end(), {"--discovery", pt.discovery});
   const double t0 = kb::mono_s();
   kb::Child run(argv, dir + ".kairos.log");
   std::map<pid_t, long> peak_kb;        // per agent pid: max VmRSS
@@ -741,15 +795,15 @@ json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std
       break;
     }
     if (now >= next_progress) {
-      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d running for %.0f s (%zu agent processes)\n", o.dds.c_str(),
-                   o.mode.c_str(), n, now - t0, agents.size());
+      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d running for %.0f s (%zu agent processes)\n", pt.dds.c_str(),
+                   pt.mode.c_str(), n, now - t0, agents.size());
       next_progress += 10;
     }
   }
   if (g_stop.load()) run.stop();
   const double wall = kb::mono_s() - t0;
-  json p{{"agents", n}, {"mode", o.mode}, {"dds", o.dds}, {"exit_code", rc}, {"launcher_wall_s", wall},
-         {"discovery", discovery.empty() ? "default" : discovery}};
+  json p{{"agents", n}, {"mode", pt.mode}, {"dds", pt.dds}, {"exit_code", rc}, {"launcher_wall_s", wall},
+         {"discovery", pt.discovery.empty() ? "default" : pt.discovery}};
   p["command"] = argv;
   double avg_peak = 0, max_peak = 0, avg_mean = 0;
   for (const auto& [pid, pk] : peak_kb) {
@@ -812,7 +866,7 @@ json scale_point(const ScaleOptions& o, const std::string& bin, int n, const std
     }
   }
   const double denom = steps * n;
-  p["late_fraction"] = o.mode == "realtime" && denom > 0 ? json(static_cast<double>(late) / denom) : json(o.mode == "realtime" ? nullptr : json(0.0));
+  p["late_fraction"] = pt.mode == "realtime" && denom > 0 ? json(static_cast<double>(late) / denom) : json(pt.mode == "realtime" ? nullptr : json(0.0));
   p["late_commands"] = late;
   p["missing_commands"] = missing;
   p["lost_vehicles"] = lost;
@@ -838,7 +892,114 @@ std::vector<int> parse_list(const std::string& s) {
     if (n < 1) throw std::invalid_argument("agent count < 1");
     v.push_back(n);
   }
+  if (v.empty()) throw std::invalid_argument("no agent count");
   return v;
+}
+
+struct Outcome {
+  json j;  // Kairos: its row; Record: its entry in the row's record_pairs; Bare: the keys it adds to the row; PlainAgain: its run
+  bool timed_out = false;
+};
+
+double number(const json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN; }
+
+// Runs point p and prints its line. row: the outcome of the Kairos point p
+// belongs to; before: the outcome of the run just before p (a Record's plain
+// reference).
+Outcome run_scale_point(const ScaleOptions& o, const std::string& bin, const ScalePoint& p,
+                        const std::map<std::string, std::string>& pki, const json& row, const json& before) {
+  Outcome out;
+  const int n = p.n;
+  switch (p.run) {
+    case Run::Kairos: {
+      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d, transport %s, security %s%s%s ...\n", p.dds.c_str(), p.mode.c_str(), n,
+                   p.transport.c_str(), p.security.c_str(), p.discovery.empty() ? "" : ", discovery ", p.discovery.c_str());
+      json& k = out.j = scale_point(o, bin, p, pki.at(p.security), out.timed_out);
+      k["transport"] = p.transport;
+      k["security"] = p.security;
+      k["protection_kind"] = protection_kind(pki.at(p.security));
+      std::fprintf(stderr,
+                   "  N=%d: rtf %.2f, late %.4f, p99 age %.0f, rss/agent %.1f MB (max %.1f, anon %.1f, pss %.1f), discovery %.1f s, success %s%s\n",
+                   n, number(k, "realtime_factor"), number(k, "late_fraction"), number(k, "p99_age_steps"), number(k, "rss_mb_per_agent"),
+                   number(k, "rss_mb_per_agent_max"), number(k, "rss_anon_mb_per_agent"), number(k, "pss_mb_per_agent"),
+                   number(k, "discovery_s"), k["success"].get<bool>() ? "yes" : "NO", out.timed_out ? " (TIMED OUT)" : "");
+      break;
+    }
+    case Run::PlainAgain:
+      out.j = scale_point(o, bin, p, "", out.timed_out);
+      break;
+    case Run::Record: {
+      json& r = out.j = scale_point(o, bin, p, "", out.timed_out);
+      struct stat st{};
+      const double mb = ::stat((p.dir + "/run.mcap").c_str(), &st) == 0 ? static_cast<double>(st.st_size) / 1e6 : NAN;
+      const double vs = number(row, "sim_s") * n;
+      const double rtf = number(r, "realtime_factor"), rtf_plain = number(before, "realtime_factor");
+      r["mcap_mb"] = std::isfinite(mb) ? json(mb) : json(nullptr);
+      r["mb_per_vehicle_s"] = std::isfinite(mb) && vs > 0 ? json(mb / vs) : json(nullptr);
+      r["rtf_plain_before"] = std::isfinite(rtf_plain) ? json(rtf_plain) : json(nullptr);
+      std::fprintf(stderr, "  N=%d --record: rtf %.2f (%.2f of the plain %.2f before it), run.mcap %.1f MB, %.3f MB per vehicle-second%s\n",
+                   n, rtf, rtf / rtf_plain, rtf_plain, mb, mb / vs, out.timed_out ? " (TIMED OUT)" : "");
+      break;
+    }
+    case Run::Bare: {
+      const double sim_s = number(row, "sim_s");
+      const long steps = std::isfinite(sim_s) ? std::lround(sim_s * 1000.0) : 12000;
+      const long period_us = p.mode == "realtime" ? std::lround(1000.0 / o.rate) : 0;  // dt 1 ms
+      std::fprintf(stderr, "kairos-bench scale %s: N=%d raw %s baseline (%ld steps)...\n", p.dds.c_str(), n, p.mode.c_str(), steps);
+      const json r = raw_baseline(p.dds, bin, n, steps, period_us, o.point_timeout_s, p.dir, p.transport);
+      const double kairos_rtf = number(row, "realtime_factor");
+      out.j = json{{"raw", r}};
+      if (period_us > 0 && std::isfinite(number(r, "late_fraction"))) {
+        out.j["raw_late_fraction"] = r["late_fraction"];
+        std::fprintf(stderr, "  N=%d raw: late %.4f (kairos %.4f)\n", n, number(r, "late_fraction"), number(row, "late_fraction"));
+      } else if (period_us == 0 && std::isfinite(number(r, "realtime_factor")) && kairos_rtf > 0) {
+        out.j["raw_realtime_factor"] = r["realtime_factor"];
+        out.j["rtf_ratio_kairos_over_raw"] = kairos_rtf / number(r, "realtime_factor");
+        out.j["raw_matched_s"] = r.value("matched_s", 0.0);
+        std::fprintf(stderr, "  N=%d raw: rtf %.2f (kairos/raw %.2f), matched in %.1f s\n", n, number(r, "realtime_factor"),
+                     kairos_rtf / number(r, "realtime_factor"), r.value("matched_s", 0.0));
+      } else {
+        std::fprintf(stderr, "  N=%d raw baseline failed: %s\n", n, r.dump().c_str());
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+// The rows of scale.json from the runs done so far (done[i] is points[i]'s):
+// one per Kairos point, with what the runs after it add; each protected
+// level's real-time factor over the plain point of the same N, transport and
+// discovery mode (rtf_ratio_over_off).
+json scale_rows(const std::vector<ScalePoint>& points, const std::vector<Outcome>& done) {
+  json rows = json::array();
+  for (std::size_t i = 0; i < done.size(); ++i) switch (points[i].run) {
+      case Run::Kairos: rows.push_back(done[i].j); break;
+      case Run::Record: rows.back()["record_pairs"].push_back(done[i].j); break;
+      case Run::Bare: rows.back().update(done[i].j); break;
+      case Run::PlainAgain: break;  // only the reference of the Record after it
+    }
+  for (json& row : rows) {
+    if (row.contains("record_pairs")) {  // record_rtf_ratio: the median of the pairs' ratios
+      std::vector<double> ratios;
+      for (const json& r : row["record_pairs"]) {
+        const double rtf = number(r, "realtime_factor"), plain = number(r, "rtf_plain_before");
+        if (rtf > 0 && plain > 0) ratios.push_back(rtf / plain);
+      }
+      std::sort(ratios.begin(), ratios.end());
+      const std::size_t m = ratios.size();
+      row["record"] = row["record_pairs"].front();
+      if (row["record_pairs"].size() == 1) row.erase("record_pairs");
+      row["record_rtf_ratios"] = ratios;
+      row["record_rtf_ratio"] = m == 0 ? json(nullptr) : json(m % 2 ? ratios[m / 2] : (ratios[m / 2 - 1] + ratios[m / 2]) / 2);
+    }
+    if (row["security"] == "off") continue;
+    for (const json& plain : rows)
+      if (plain["security"] == "off" && plain["agents"] == row["agents"] && plain["transport"] == row["transport"] &&
+          plain["discovery"] == row["discovery"] && number(plain, "realtime_factor") > 0 && row["realtime_factor"].is_number())
+        row["rtf_ratio_over_off"] = number(row, "realtime_factor") / number(plain, "realtime_factor");
+  }
+  return rows;
 }
 
 int cmd_scale(const ScaleOptions& o_in) {
@@ -895,121 +1056,33 @@ int cmd_scale(const ScaleOptions& o_in) {
   }
   const std::map<std::string, std::string> pki =
       make_pkis(levels, o.out, static_cast<std::size_t>(*std::max_element(ns.begin(), ns.end())));
-  json all = json::array();
+  const std::vector<ScalePoint> points = scale_points(o, ns, transports, levels, discs);
+  std::vector<Outcome> done;  // done[i]: the outcome of points[i]
+  const json none;
+  std::size_t row = 0;  // the Kairos point the next run belongs to
   int rc = 0;
-  auto write = [&] {
-    std::ofstream f(o.out + "/scale.json");
-    f << all.dump(2) << '\n';
-  };
-  bool stop_here = false;
-  for (int n : ns) {
-    if (g_stop.load() || stop_here) break;
-    double rtf_off = NAN;  // this N's plain real-time factor, when "off" is among the levels
-    for (const std::string& tr : transports)
-    for (std::size_t ci = 0; ci < levels.size() * discs.size() && !g_stop.load() && !stop_here; ++ci) {
-      const std::size_t li = ci / discs.size();
-      const std::string& level = levels[li];
-      const std::string& disc = discs[ci % discs.size()];
-      std::fprintf(stderr, "kairos-bench scale %s %s: N=%d, transport %s, security %s%s%s ...\n", o.dds.c_str(), o.mode.c_str(), n,
-                   tr.c_str(), level.c_str(), disc.empty() ? "" : ", discovery ", disc.c_str());
-      bool timed_out = false;
-      const std::string tr_suffix = tr == "udp" ? "" : "-" + tr;
-      const std::string point_dir = o.out + "/" + std::to_string(n) + tr_suffix + (level == "off" ? "" : "-" + level) +
-                                    (disc.empty() ? "" : "-" + disc + std::to_string(ci % discs.size()));
-      json p = scale_point(o, bin, n, point_dir, timed_out, pki.at(level), false, disc, tr);
-      p["transport"] = tr;
-      p["security"] = level;
-      p["protection_kind"] = protection_kind(pki.at(level));
-      auto num = [&](const char* k) { return p[k].is_number() ? p[k].get<double>() : NAN; };
-      if (level == "off" && tr == transports.front()) rtf_off = num("realtime_factor");
-      std::fprintf(stderr,
-                   "  N=%d: rtf %.2f, late %.4f, p99 age %.0f, rss/agent %.1f MB (max %.1f, anon %.1f, pss %.1f), discovery %.1f s, success %s%s\n",
-                   n, num("realtime_factor"), num("late_fraction"), num("p99_age_steps"), num("rss_mb_per_agent"),
-                   num("rss_mb_per_agent_max"), num("rss_anon_mb_per_agent"), num("pss_mb_per_agent"), num("discovery_s"), p["success"].get<bool>() ? "yes" : "NO",
-                   timed_out ? " (TIMED OUT)" : "");
-    if (o.record && level == "off" && ci % discs.size() == 0 && tr == transports.front() && !timed_out && !g_stop.load()) {
-      // Interleaved with the point above: the same N with --record (kairos-record beside the run;
-      // kairos run refuses --record with --secure, so plain points only). --record-pairs P > 1:
-      // P pairs in all, record then plain again, each ratio against the plain run just before it
-      // (a shared host drifts between pairs); record_rtf_ratio is their median.
-      std::vector<double> ratios;
-      json recs = json::array();
-      double rtf_plain = num("realtime_factor");
-      for (int j = 0; j < o.record_pairs && !g_stop.load(); ++j) {
-        if (j > 0) {
-          bool t = false;
-          const json q = scale_point(o, bin, n, o.out + "/" + std::to_string(n) + "-plain" + std::to_string(j), t, "", false, disc, tr);
-          rtf_plain = q["realtime_factor"].is_number() ? q["realtime_factor"].get<double>() : NAN;
-        }
-        bool rec_timed_out = false;
-        const std::string rdir = o.out + "/" + std::to_string(n) + "-record" + (j > 0 ? std::to_string(j) : "");
-        json r = scale_point(o, bin, n, rdir, rec_timed_out, "", true, disc, tr);
-        struct stat st{};
-        const double mb = ::stat((rdir + "/run.mcap").c_str(), &st) == 0 ? static_cast<double>(st.st_size) / 1e6 : NAN;
-        const double vs = num("sim_s") * n;
-        r["mcap_mb"] = std::isfinite(mb) ? json(mb) : json(nullptr);
-        r["mb_per_vehicle_s"] = std::isfinite(mb) && vs > 0 ? json(mb / vs) : json(nullptr);
-        const double rtf = r["realtime_factor"].is_number() ? r["realtime_factor"].get<double>() : NAN;
-        r["rtf_plain_before"] = std::isfinite(rtf_plain) ? json(rtf_plain) : json(nullptr);
-        if (rtf > 0 && rtf_plain > 0) ratios.push_back(rtf / rtf_plain);
-        std::fprintf(stderr, "  N=%d --record: rtf %.2f (%.2f of the plain %.2f before it), run.mcap %.1f MB, %.3f MB per vehicle-second%s\n",
-                     n, rtf, rtf / rtf_plain, rtf_plain, mb, mb / vs, rec_timed_out ? " (TIMED OUT)" : "");
-        if (!r["success"].get<bool>()) rc = 1;
-        recs.push_back(std::move(r));
-      }
-      p["record"] = recs.empty() ? json(nullptr) : recs.front();
-      if (recs.size() > 1) p["record_pairs"] = recs;
-      std::sort(ratios.begin(), ratios.end());
-      const std::size_t m = ratios.size();
-      p["record_rtf_ratios"] = ratios;
-      p["record_rtf_ratio"] = m == 0 ? json(nullptr) : json(m % 2 ? ratios[m / 2] : (ratios[m / 2 - 1] + ratios[m / 2]) / 2);
-      if (m > 1)
-        std::fprintf(stderr, "  N=%d --record: median ratio %.2f of %zu pairs (min %.2f, max %.2f)\n", n,
-                     p["record_rtf_ratio"].get<double>(), m, ratios.front(), ratios.back());
+  for (std::size_t i = 0; i < points.size() && !g_stop.load(); ++i) {
+    const ScalePoint& p = points[i];
+    if (p.run == Run::Kairos) row = i;
+    Outcome r = run_scale_point(o, bin, p, pki, i == row ? none : done[row].j, i > 0 ? done[i - 1].j : none);
+    if ((p.run == Run::Kairos || p.run == Run::Record) && !r.j["success"].get<bool>()) rc = 1;
+    done.push_back(std::move(r));
+    std::ofstream(o.out + "/scale.json") << scale_rows(points, done).dump(2) << '\n';
+    if (p.run == Run::Kairos && done.back().timed_out) {
+      std::fprintf(stderr, "kairos-bench scale: N=%d (security %s) took more than %.0f s: stopping here\n", p.n,
+                   p.security.c_str(), o.point_timeout_s);
+      break;
     }
-      if (o.raw && ci == 0 && !timed_out && !g_stop.load()) {
-        // Interleaved with the kairos point: the bare prototype (always plain) at the same N and mode.
-        const long steps = p.contains("sim_s") && p["sim_s"].is_number()
-                               ? std::lround(p["sim_s"].get<double>() * 1000.0)
-                               : 12000;
-        const long period_us = o.mode == "realtime" ? std::lround(1000.0 / o.rate) : 0;  // dt 1 ms
-        std::fprintf(stderr, "kairos-bench scale %s: N=%d raw %s baseline (%ld steps)...\n", o.dds.c_str(), n,
-                     o.mode.c_str(), steps);
-        const json r = raw_baseline(o.dds, bin, n, steps, period_us, o.point_timeout_s,
-                                    o.out + "/" + std::to_string(n) + "/raw" + tr_suffix, tr);
-        p["raw"] = r;
-        if (period_us > 0 && r.contains("late_fraction") && r["late_fraction"].is_number()) {
-          p["raw_late_fraction"] = r["late_fraction"];
-          std::fprintf(stderr, "  N=%d raw: late %.4f (kairos %.4f)\n", n, r["late_fraction"].get<double>(), num("late_fraction"));
-        } else if (period_us == 0 && r.contains("realtime_factor") && r["realtime_factor"].is_number() && num("realtime_factor") > 0) {
-          p["raw_realtime_factor"] = r["realtime_factor"];
-          p["rtf_ratio_kairos_over_raw"] = num("realtime_factor") / r["realtime_factor"].get<double>();
-          p["raw_matched_s"] = r.value("matched_s", 0.0);
-          std::fprintf(stderr, "  N=%d raw: rtf %.2f (kairos/raw %.2f), matched in %.1f s\n", n,
-                       r["realtime_factor"].get<double>(), p["rtf_ratio_kairos_over_raw"].get<double>(),
-                       r.value("matched_s", 0.0));
-        } else {
-          std::fprintf(stderr, "  N=%d raw baseline failed: %s\n", n, r.dump().c_str());
-        }
-      }
-      if (!p["success"].get<bool>()) rc = 1;
-      all.push_back(p);
-      write();
-      if (timed_out) {
-        std::fprintf(stderr, "kairos-bench scale: N=%d (security %s) took more than %.0f s: stopping here\n", n,
-                     level.c_str(), o.point_timeout_s);
-        stop_here = true;
-      }
-    }
-    for (json& q : all)  // each protected level of this N against the plain run
-      if (q["agents"] == n && q["security"] != "off" && q["transport"] == transports.front() && std::isfinite(rtf_off) && rtf_off > 0 &&
-          q["realtime_factor"].is_number()) {
-        q["rtf_ratio_over_off"] = q["realtime_factor"].get<double>() / rtf_off;
-        std::fprintf(stderr, "  N=%d %s: rtf / plain rtf %.2f\n", n, q["security"].get<std::string>().c_str(),
-                     q["rtf_ratio_over_off"].get<double>());
-      }
   }
-  write();
+  for (const json& r : scale_rows(points, done)) {
+    const std::vector<double> ratios = r.value("record_rtf_ratios", std::vector<double>{});
+    if (ratios.size() > 1)
+      std::fprintf(stderr, "  N=%d --record: median ratio %.2f of %zu pairs (min %.2f, max %.2f)\n", r["agents"].get<int>(),
+                   number(r, "record_rtf_ratio"), ratios.size(), ratios.front(), ratios.back());
+    if (r.contains("rtf_ratio_over_off"))
+      std::fprintf(stderr, "  N=%d %s: rtf / plain rtf %.2f\n", r["agents"].get<int>(), r["security"].get<std::string>().c_str(),
+                   number(r, "rtf_ratio_over_off"));
+  }
   plot("scale", o.out);
   std::printf("%s/scale.json\n", o.out.c_str());
   return g_stop.load() ? 130 : rc;
