@@ -1,11 +1,12 @@
 # Label bench: what depends on the speed of the machine.
 #
 # The controller's per-update cost, a wall-clock figure (it was in the unit
-# label, where a loaded machine made a unit test fail).
+# label, where a loaded machine made a unit test fail). Label timing: a
+# wall-clock target, so `./kairos test` leaves it out (ctest -L timing).
 add_executable(test_controller_cost ${CMAKE_CURRENT_SOURCE_DIR}/test_controller_cost.cpp)
 target_link_libraries(test_controller_cost PRIVATE GTest::gtest_main kairos_control kairos_dynamics)
 kairos_warnings(test_controller_cost)
-gtest_discover_tests(test_controller_cost PROPERTIES LABELS bench)
+gtest_discover_tests(test_controller_cost PROPERTIES LABELS "bench;timing")
 
 # Smoke runs of kairos-bench (a few seconds each): they check that every
 # benchmark runs, its runs meet their flight criteria, and it writes valid

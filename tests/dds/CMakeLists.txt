@@ -25,10 +25,11 @@ function(kairos_dds_conformance vendor)
     LABELS dds TIMEOUT 150 RUN_SERIAL TRUE
     ENVIRONMENT "KAIROS_DDS=${vendor};KAIROS_DDS_TEST_DOMAIN_BASE=${base}")
   # Process start to first sample is a wall-clock figure (exec, library
-  # loading and participant creation are CPU-bound): label bench.
+  # loading and participant creation are CPU-bound): labels bench and timing
+  # (left out of `./kairos test`: a target of the host, not of the code).
   add_test(NAME dds.conformance.${vendor}.start_to_first_sample COMMAND kairos-dds-conformance --gtest_filter=*StartToFirstSample*)
   set_tests_properties(dds.conformance.${vendor}.start_to_first_sample PROPERTIES
-    LABELS bench TIMEOUT 120
+    LABELS "bench;timing" TIMEOUT 120
     ENVIRONMENT "KAIROS_DDS=${vendor};KAIROS_DDS_TEST_DOMAIN_BASE=${base}")
 endfunction()
 

@@ -229,7 +229,7 @@ TEST(Launcher, StartTimeoutReachesEveryProcessAndNamesTheFlagThatRaisesIt) {
   const auto share = [](const std::string& name, const std::string& only, int domain) {
     const std::string dir = fresh_dir(name);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = run_process({kBin, "run", kScenario, "--only", only, "--domain", std::to_string(domain),
+    const auto r = run_process({kBin, "run", kCatch, "--only", only, "--domain", std::to_string(domain),
                                 "--start-timeout-s", "2", "--out", dir, "--no-plot"},
                                std::chrono::seconds(120));
     const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
