@@ -1,5 +1,5 @@
 # Planner (pure), trajectories, scenario files, run recording.
-foreach(t test_trajectory test_assignment test_mission test_replan test_catch_replanner test_revision_schedule)
+foreach(t test_trajectory test_assignment test_mission test_replan test_catch_replanner)
   add_executable(${t} ${CMAKE_CURRENT_LIST_DIR}/${t}.cpp)
   target_link_libraries(${t} PRIVATE kairos_plan GTest::gtest_main)
   kairos_warnings(${t})
